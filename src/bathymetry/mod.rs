@@ -1,0 +1,16 @@
+//! Gridded bathymetry from survey soundings (BRIEF section 2).
+//!
+//! - [`Grid`]: a regular grid of elevations (metres, positive up, relative to the datum)
+//!   with an explicit no-data mask and a named coordinate system.
+//! - Readers and writers for soundings CSV, ESRI ASCII grids, CSV grids and CF NetCDF.
+//! - Gridding of scattered soundings (linear on a Delaunay triangulation by default).
+//!
+//! Elevations are z up; depth = water level - elevation (CONTRACT.md).
+
+mod error;
+mod format;
+mod grid;
+
+pub use error::BathymetryError;
+pub use format::{GridAttributes, read_grid, write_grid};
+pub use grid::{Bounds, CoordinateSystem, Grid, GridSpec};

@@ -1,0 +1,21 @@
+//! Errors of the `refraction` stage.
+
+/// Errors of the `refraction` stage.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum RefractionError {
+    /// An input value is out of range or malformed; the message names the field.
+    #[error("{field}: {message}")]
+    InvalidInput {
+        /// The file, field or option at fault.
+        field: String,
+        /// What was wrong and what was expected.
+        message: String,
+    },
+}
+
+impl crate::ErrorClass for RefractionError {
+    fn is_bad_input(&self) -> bool {
+        matches!(self, RefractionError::InvalidInput { .. })
+    }
+}

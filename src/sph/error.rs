@@ -1,0 +1,21 @@
+//! Errors of the `sph` stage.
+
+/// Errors of the `sph` stage.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum SphError {
+    /// An input value is out of range or malformed; the message names the field.
+    #[error("{field}: {message}")]
+    InvalidInput {
+        /// The file, field or option at fault.
+        field: String,
+        /// What was wrong and what was expected.
+        message: String,
+    },
+}
+
+impl crate::ErrorClass for SphError {
+    fn is_bad_input(&self) -> bool {
+        matches!(self, SphError::InvalidInput { .. })
+    }
+}

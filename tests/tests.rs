@@ -1,0 +1,5 @@
+//! The integration test binary: one module per stage or issue, sharing `util`.
+
+mod util;
+
+mod cli_contract;
