@@ -20,6 +20,9 @@ pub enum Error {
     /// A malformed CSV table.
     #[error(transparent)]
     Table(#[from] crate::io::TableError),
+    /// A NetCDF file could not be read or written.
+    #[error(transparent)]
+    Netcdf(#[from] crate::io::NetcdfError),
     /// Bathymetry: reading, writing or gridding.
     #[error(transparent)]
     Bathymetry(#[from] crate::bathymetry::BathymetryError),
@@ -54,6 +57,7 @@ impl ErrorClass for Error {
         match self {
             Error::Output(e) => e.is_bad_input(),
             Error::Table(e) => e.is_bad_input(),
+            Error::Netcdf(e) => e.is_bad_input(),
             Error::Bathymetry(e) => e.is_bad_input(),
             Error::Waves(e) => e.is_bad_input(),
             Error::Refraction(e) => e.is_bad_input(),

@@ -3,10 +3,11 @@
 pub mod common;
 
 mod barrel;
-mod bathymetry;
+mod grid;
 mod photogrammetry;
 mod pipeline;
 mod refraction;
+mod sample;
 mod sph;
 mod surface;
 mod waves;
@@ -32,9 +33,9 @@ enum Command {
     /// Measure each fidelity preset's runtime against its error.
     Tradeoff(pipeline::TradeoffArgs),
     /// Grid scattered soundings onto a regular grid.
-    Grid(bathymetry::GridArgs),
+    Grid(grid::GridArgs),
     /// Sample a grid (bilinear) at points.
-    Sample(bathymetry::SampleArgs),
+    Sample(sample::SampleArgs),
     /// Wave theory: dispersion, cnoidal, stream-function, solitary, elliptic functions.
     #[command(subcommand)]
     Waves(waves::WavesCommand),
@@ -62,8 +63,8 @@ pub fn dispatch(cli: Cli) -> Result<(), CliError> {
         Command::Run(a) => pipeline::run(a),
         Command::Merge(a) => pipeline::merge(a),
         Command::Tradeoff(a) => pipeline::tradeoff(a),
-        Command::Grid(a) => bathymetry::grid(a),
-        Command::Sample(a) => bathymetry::sample(a),
+        Command::Grid(a) => grid::grid(a),
+        Command::Sample(a) => sample::sample(a),
         Command::Waves(c) => waves::run(c),
         Command::Refract(a) => refraction::refract(a),
         Command::Profile(a) => refraction::profile(a),

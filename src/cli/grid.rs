@@ -1,4 +1,4 @@
-//! `surfbreak grid` and `surfbreak sample` (CONTRACT.md, stage commands).
+//! `surfbreak grid` (CONTRACT.md, stage commands).
 
 use std::path::PathBuf;
 
@@ -40,23 +40,7 @@ pub struct GridArgs {
     pub json: bool,
 }
 
-/// Arguments of `surfbreak sample`.
-#[derive(Debug, Args)]
-pub struct SampleArgs {
-    /// Grid file: .nc, .asc or .csv.
-    #[arg(long, value_name = "GRID")]
-    pub grid: PathBuf,
-    /// Points CSV with a header `x,y`.
-    #[arg(long, value_name = "FILE.csv")]
-    pub points: PathBuf,
-}
-
 /// `surfbreak grid`.
 pub fn grid(_args: GridArgs) -> Result<(), CliError> {
     Err(CliError::not_implemented("grid", 2))
-}
-
-/// `surfbreak sample`.
-pub fn sample(_args: SampleArgs) -> Result<(), CliError> {
-    Err(CliError::not_implemented("sample", 2))
 }
