@@ -1,9 +1,19 @@
 //! Reading and writing grids by file extension: `.nc` (CF NetCDF), `.asc` (ESRI ASCII grid),
 //! `.csv` (`x,y,elevation`).
+//!
+//! - [`read_grid`] picks the reader from the extension (`.nc`, also `.nc4` and `.cdf`; `.asc`;
+//!   `.csv`). The NetCDF reader accepts files written by other tools (see
+//!   [`read_netcdf_grid`](super::read_netcdf_grid)); lat/lon grids come back in local metres with
+//!   `crs.projection_note` saying how.
+//! - [`write_grid`] checks the extension before touching anything, builds the whole file in
+//!   memory (or through the NetCDF library at a temporary path) and renames it onto the target
+//!   ([`crate::output`]): a failed write never leaves a partial file or clobbers a good one.
 
 use std::path::Path;
 
 use super::{BathymetryError, Grid};
+use crate::io::netcdf::{Backend, NcFileFormat};
+use crate::output::OutputError;
 
 /// Descriptive attributes written with a grid (NetCDF global attributes, comments in CSV).
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -16,23 +26,91 @@ pub struct GridAttributes {
     pub history: String,
 }
 
+/// The grid file formats.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum GridFormat {
+    /// CF NetCDF (`.nc`).
+    Netcdf,
+    /// ESRI ASCII grid (`.asc`).
+    EsriAscii,
+    /// CSV `x,y,elevation` (`.csv`).
+    Csv,
+}
+
+const EXPECTED: &str = ".nc, .asc or .csv";
+
+fn extension(path: &Path) -> String {
+    path.extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase())
+        .unwrap_or_default()
+}
+
+impl GridFormat {
+    /// The format a path's extension names (case-insensitive), for reading.
+    pub fn for_reading(path: &Path) -> Option<Self> {
+        match extension(path).as_str() {
+            "nc" | "nc4" | "cdf" | "netcdf" => Some(GridFormat::Netcdf),
+            "asc" => Some(GridFormat::EsriAscii),
+            "csv" => Some(GridFormat::Csv),
+            _ => None,
+        }
+    }
+
+    /// The format a path's extension names, for writing (`.nc`, `.asc`, `.csv`), or
+    /// [`OutputError::UnknownExtension`].
+    pub fn for_writing(path: &Path) -> Result<Self, OutputError> {
+        match extension(path).as_str() {
+            "nc" => Ok(GridFormat::Netcdf),
+            "asc" => Ok(GridFormat::EsriAscii),
+            "csv" => Ok(GridFormat::Csv),
+            ext => Err(OutputError::UnknownExtension {
+                path: path.to_path_buf(),
+                ext: ext.to_string(),
+                expected: EXPECTED.into(),
+            }),
+        }
+    }
+}
+
 /// Read a grid; the format follows the extension.
 pub fn read_grid(path: &Path) -> Result<Grid, BathymetryError> {
-    Err(BathymetryError::invalid(
-        path.display().to_string(),
-        "reading grids is not implemented yet (issue 2)",
-    ))
+    let format = GridFormat::for_reading(path).ok_or_else(|| {
+        BathymetryError::bad_file(
+            path,
+            None,
+            format!(
+                "unknown grid extension {:?}; expected {EXPECTED}",
+                extension(path)
+            ),
+        )
+    })?;
+    match format {
+        GridFormat::Netcdf => super::netcdf_grid::read_netcdf_grid(path, Backend::default()),
+        GridFormat::EsriAscii => super::ascii_grid::read_ascii_grid(path),
+        GridFormat::Csv => super::csv_grid::read_csv_grid(path),
+    }
 }
 
 /// Write a grid atomically; the format follows the extension. Fails before touching the
 /// target on an unknown extension.
-pub fn write_grid(
-    path: &Path,
-    _grid: &Grid,
-    _attrs: &GridAttributes,
-) -> Result<(), BathymetryError> {
-    Err(BathymetryError::invalid(
-        path.display().to_string(),
-        "writing grids is not implemented yet (issue 2)",
-    ))
+pub fn write_grid(path: &Path, grid: &Grid, attrs: &GridAttributes) -> Result<(), BathymetryError> {
+    match GridFormat::for_writing(path)? {
+        GridFormat::Netcdf => super::netcdf_grid::write_netcdf_grid(
+            path,
+            grid,
+            attrs,
+            NcFileFormat::Classic,
+            Backend::default(),
+        ),
+        GridFormat::EsriAscii => {
+            let text = super::ascii_grid::ascii_grid_text(grid);
+            crate::output::write_atomic(path, text.as_bytes())?;
+            Ok(())
+        }
+        GridFormat::Csv => {
+            let text = super::csv_grid::csv_grid_text(grid, attrs);
+            crate::output::write_atomic(path, text.as_bytes())?;
+            Ok(())
+        }
+    }
 }

@@ -7,10 +7,15 @@
 //!
 //! Elevations are z up; depth = water level - elevation (CONTRACT.md).
 
+mod ascii_grid;
+mod csv_grid;
 mod error;
 mod format;
+pub mod geographic;
 mod grid;
+mod netcdf_grid;
 
 pub use error::BathymetryError;
-pub use format::{GridAttributes, read_grid, write_grid};
+pub use format::{GridAttributes, GridFormat, read_grid, write_grid};
 pub use grid::{Bounds, CoordinateSystem, Grid, GridSpec};
+pub use netcdf_grid::{ELEVATION_NAMES, grid_from_dataset, read_netcdf_grid, write_netcdf_grid};
