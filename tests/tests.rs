@@ -2,4 +2,5 @@
 
 mod util;
 
+mod bathymetry_io;
 mod cli_contract;

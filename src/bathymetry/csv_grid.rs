@@ -144,6 +144,7 @@ pub(crate) fn read_csv_grid(path: &Path) -> Result<Grid, BathymetryError> {
     let (x0, dx, nx) = uniform_axis(path, "x", pts.iter().map(|p| p.0).collect())?;
     let (y0, dy, ny) = uniform_axis(path, "y", pts.iter().map(|p| p.1).collect())?;
     let mut crs = CoordinateSystem::default();
+    let (mut dx_exact, mut dy_exact) = (None, None);
     if let Ok(text) = std::fs::read_to_string(path) {
         for line in text.lines().take_while(|l| l.trim_start().starts_with('#')) {
             let l = line.trim_start().trim_start_matches('#').trim();
@@ -151,14 +152,28 @@ pub(crate) fn read_csv_grid(path: &Path) -> Result<Grid, BathymetryError> {
                 crs.name = v.trim().to_string();
             } else if let Some(v) = l.strip_prefix("projection_note:") {
                 crs.projection_note = Some(v.trim().to_string());
+            } else if let Some(v) = l.strip_prefix("grid:") {
+                // surfbreak's own files give the exact spacing: use it when it agrees.
+                for kv in v.split_whitespace() {
+                    let parsed = |s: &str| s.parse::<f64>().ok();
+                    if let Some(s) = kv.strip_prefix("dx_m=") {
+                        dx_exact = parsed(s);
+                    } else if let Some(s) = kv.strip_prefix("dy_m=") {
+                        dy_exact = parsed(s);
+                    }
+                }
             }
         }
     }
+    let agree = |exact: Option<f64>, step: f64| match exact {
+        Some(e) if (e - step).abs() <= 1e-9 * step => e,
+        _ => step,
+    };
     let spec = GridSpec {
         x0_m: x0,
         y0_m: y0,
-        dx_m: dx,
-        dy_m: dy,
+        dx_m: agree(dx_exact, dx),
+        dy_m: agree(dy_exact, dy),
         nx,
         ny,
     };

@@ -72,6 +72,42 @@ impl GridFormat {
     }
 }
 
+/// A grid's geometry must be finite with positive spacing, and its mask the shape of its data,
+/// before anything is written.
+pub(crate) fn check_writable(path: &Path, grid: &Grid) -> Result<(), BathymetryError> {
+    let bad =
+        |m: String| BathymetryError::invalid(format!("grid written to {}", path.display()), m);
+    if !(grid.x0_m.is_finite() && grid.y0_m.is_finite()) {
+        return Err(bad(format!(
+            "origin ({}, {}) is not finite",
+            grid.x0_m, grid.y0_m
+        )));
+    }
+    if !(grid.dx_m.is_finite() && grid.dx_m > 0.0 && grid.dy_m.is_finite() && grid.dy_m > 0.0) {
+        return Err(bad(format!(
+            "spacing dx = {}, dy = {} must be finite and positive",
+            grid.dx_m, grid.dy_m
+        )));
+    }
+    if grid.valid.dim() != grid.elevation_m.dim() || grid.nx() == 0 || grid.ny() == 0 {
+        return Err(bad(format!(
+            "elevation has shape {:?} and the mask {:?}; both must be the same, non-empty",
+            grid.elevation_m.dim(),
+            grid.valid.dim()
+        )));
+    }
+    if let Some(((j, i), _)) = grid
+        .elevation_m
+        .indexed_iter()
+        .find(|(k, z)| grid.valid[*k] && !z.is_finite())
+    {
+        return Err(bad(format!(
+            "node (row {j}, column {i}) is marked valid but not finite"
+        )));
+    }
+    Ok(())
+}
+
 /// Read a grid; the format follows the extension.
 pub fn read_grid(path: &Path) -> Result<Grid, BathymetryError> {
     let format = GridFormat::for_reading(path).ok_or_else(|| {
@@ -94,7 +130,9 @@ pub fn read_grid(path: &Path) -> Result<Grid, BathymetryError> {
 /// Write a grid atomically; the format follows the extension. Fails before touching the
 /// target on an unknown extension.
 pub fn write_grid(path: &Path, grid: &Grid, attrs: &GridAttributes) -> Result<(), BathymetryError> {
-    match GridFormat::for_writing(path)? {
+    let format = GridFormat::for_writing(path)?;
+    check_writable(path, grid)?;
+    match format {
         GridFormat::Netcdf => super::netcdf_grid::write_netcdf_grid(
             path,
             grid,

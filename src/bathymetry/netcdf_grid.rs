@@ -182,7 +182,12 @@ fn uniform(
     }
     let desc = step < 0.0;
     let first = if desc { values[n - 1] } else { values[0] };
-    Ok((first, step.abs(), n, desc))
+    // surfbreak's own files carry the exact spacing; use it when it agrees with the values.
+    let step = match var.attr_number("spacing_m") {
+        Some(s) if (s - step.abs()).abs() <= tol => s,
+        _ => step.abs(),
+    };
+    Ok((first, step, n, desc))
 }
 
 fn metre_scale(path: &Path, var: &NcVar) -> Result<f64, BathymetryError> {
@@ -440,6 +445,7 @@ pub fn write_netcdf_grid(
     format: NcFileFormat,
     backend: Backend,
 ) -> Result<(), BathymetryError> {
+    super::format::check_writable(path, grid)?;
     let xs: Vec<f64> = (0..grid.nx()).map(|i| grid.x(i)).collect();
     let ys: Vec<f64> = (0..grid.ny()).map(|j| grid.y(j)).collect();
     let z = Array2::from_shape_fn((grid.ny(), grid.nx()), |(j, i)| {
@@ -475,6 +481,13 @@ pub fn write_netcdf_grid(
         cf_grid_dataset(path, &xs, &ys, &vars, &global, NcKind::Double).map_err(from_netcdf)?;
     if let Some(v) = ds.vars.iter_mut().find(|v| v.name == "elevation") {
         v.attrs.insert(2, ("positive".into(), NcAttr::text("up")));
+    }
+    // The exact node spacing, so that a reader recovers it bit for bit (the coordinates alone
+    // give it to a few ulp).
+    for (name, step) in [("x", grid.dx_m), ("y", grid.dy_m)] {
+        if let Some(v) = ds.vars.iter_mut().find(|v| v.name == name) {
+            v.attrs.push(("spacing_m".into(), NcAttr::double(step)));
+        }
     }
     write_netcdf_with(path, &ds, format, backend).map_err(from_netcdf)
 }
