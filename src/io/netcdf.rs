@@ -241,8 +241,8 @@ impl NcVar {
             vmax = v;
         }
         let default_fill = match (fill, self.kind) {
-            (None, Some(NcKind::Float)) => Some(f64::from(9.969_209_968_386_869e36_f32)),
-            (None, Some(NcKind::Double)) => Some(9.969_209_968_386_869e36),
+            (None, Some(NcKind::Float)) => Some(f64::from(netcdf_writer::NC_FILL_FLOAT)),
+            (None, Some(NcKind::Double)) => Some(netcdf_writer::NC_FILL_DOUBLE),
             _ => None,
         };
         let scale = self.attr_number("scale_factor").unwrap_or(1.0);
@@ -526,7 +526,7 @@ impl Default for CfWriteOptions {
 }
 
 /// The `_FillValue` written for data variables: the netCDF default fill of the type.
-pub const FILL_DOUBLE: f64 = 9.969_209_968_386_869e36;
+pub const FILL_DOUBLE: f64 = netcdf_writer::NC_FILL_DOUBLE;
 
 /// Build the CF-1.8 dataset of `vars` on the grid `x_m` by `y_m` (see [`write_cf_grid`]).
 pub fn cf_grid_dataset(
@@ -592,7 +592,7 @@ pub fn cf_grid_dataset(
         ds.global.push(((*k).to_string(), NcAttr::text(*v)));
     }
     let fill = match data_kind {
-        NcKind::Float => f64::from(9.969_209_968_386_869e36_f32),
+        NcKind::Float => f64::from(netcdf_writer::NC_FILL_FLOAT),
         _ => FILL_DOUBLE,
     };
     for v in vars {
@@ -1121,7 +1121,7 @@ mod tests {
         let mut f = v.clone();
         f.kind = Some(NcKind::Float);
         f.attrs.clear();
-        f.values = Some(vec![1.5, f64::from(9.969_209_968_386_869e36_f32)]);
+        f.values = Some(vec![1.5, f64::from(netcdf_writer::NC_FILL_FLOAT)]);
         let d = f.decoded().unwrap();
         assert_eq!(d[0], 1.5);
         assert!(d[1].is_nan());
