@@ -657,3 +657,130 @@ fn sample_cli_bad_points_exit_2_naming_file_and_line() {
     assert_eq!(o.status.code(), Some(2));
     assert!(util::stderr(&o).contains("nope.nc"));
 }
+
+mod netcdf_property {
+    //! Random grids through every writer, backend and format: the pure-Rust crates are young,
+    //! so shapes (including single rows and columns), masks and values are drawn at random.
+    use super::*;
+    use proptest::prelude::*;
+
+    fn arb_grid() -> impl Strategy<Value = Grid> {
+        (
+            1usize..24,
+            1usize..24,
+            -1e6f64..1e6,
+            -1e6f64..1e6,
+            0.01f64..100.0,
+            0.01f64..100.0,
+        )
+            .prop_flat_map(|(nx, ny, x0, y0, dx, dy)| {
+                (
+                    Just((nx, ny, x0, y0, dx, dy)),
+                    proptest::collection::vec(
+                        proptest::option::weighted(0.8, -1e4f64..1e4),
+                        nx * ny,
+                    ),
+                )
+            })
+            .prop_map(|((nx, ny, x0_m, y0_m, dx_m, dy_m), z)| {
+                let spec = GridSpec {
+                    x0_m,
+                    y0_m,
+                    dx_m,
+                    dy_m,
+                    nx,
+                    ny,
+                };
+                let mut g = Grid::nodata(spec, CoordinateSystem::default());
+                for (k, v) in z.into_iter().enumerate() {
+                    g.set(k / nx, k % nx, v);
+                }
+                g
+            })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+        #[test]
+        fn netcdf_random_grids_round_trip_bit_exact(g in arb_grid(), nc4 in any::<bool>()) {
+            let d = util::temp_dir("nc-prop");
+            let p = d.join("g.nc");
+            let format = if nc4 {
+                NcFileFormat::Netcdf4 { deflate: Some(1) }
+            } else {
+                NcFileFormat::Classic
+            };
+            for w in Backend::all() {
+                write_netcdf_grid(&p, &g, &GridAttributes::default(), format, w).unwrap();
+                for r in Backend::all() {
+                    let back = read_netcdf_grid(&p, r).unwrap();
+                    prop_assert_eq!(&back.valid, &g.valid);
+                    prop_assert_eq!((back.x0_m, back.y0_m, back.dx_m, back.dy_m),
+                                    (g.x0_m, g.y0_m, g.dx_m, g.dy_m));
+                    for j in 0..g.ny() {
+                        for i in 0..g.nx() {
+                            prop_assert_eq!(back.get(j, i), g.get(j, i));
+                        }
+                    }
+                }
+            }
+        }
+
+        #[test]
+        fn text_formats_random_grids_round_trip(g in arb_grid()) {
+            let d = util::temp_dir("txt-prop");
+            // ESRI ASCII keeps everything bit for bit, single rows and columns included.
+            let p = d.join("g.asc");
+            write_grid(&p, &g, &GridAttributes::default()).unwrap();
+            let back = read_grid(&p).unwrap();
+            prop_assert_eq!(&back, &g);
+            // CSV needs two distinct x and y to see a grid.
+            if g.nx() >= 2 && g.ny() >= 2 {
+                let p = d.join("g.csv");
+                write_grid(&p, &g, &GridAttributes::default()).unwrap();
+                let back = read_grid(&p).unwrap();
+                prop_assert_eq!(&back.valid, &g.valid);
+                prop_assert_eq!((back.x0_m, back.y0_m, back.dx_m, back.dy_m),
+                                (g.x0_m, g.y0_m, g.dx_m, g.dy_m));
+                for j in 0..g.ny() {
+                    for i in 0..g.nx() {
+                        prop_assert_eq!(back.get(j, i), g.get(j, i));
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn netcdf_large_grid_round_trip_netcdf4_deflate() {
+    // 800 x 600 doubles (3.8 MB raw): chunked, deflated HDF5 through every backend.
+    let spec = GridSpec {
+        x0_m: 0.0,
+        y0_m: 0.0,
+        dx_m: 5.0,
+        dy_m: 5.0,
+        nx: 800,
+        ny: 600,
+    };
+    let mut g = Grid::from_fn(spec, CoordinateSystem::default(), |x, y| {
+        Some(f(x * 0.1, y * 0.1))
+    });
+    for i in 0..800 {
+        g.set(i % 600, i, None);
+    }
+    let d = util::temp_dir("nc-large");
+    for w in Backend::all() {
+        for format in [
+            NcFileFormat::Classic,
+            NcFileFormat::Netcdf4 { deflate: Some(4) },
+        ] {
+            let p = d.join("big.nc");
+            write_netcdf_grid(&p, &g, &GridAttributes::default(), format, w).unwrap();
+            for r in Backend::all() {
+                let back = read_netcdf_grid(&p, r).unwrap();
+                assert_eq!(back, g, "{} -> {} {format:?}", w.name(), r.name());
+            }
+        }
+    }
+}

@@ -134,6 +134,15 @@ fn uniform(
 ) -> Result<(f64, f64, usize, bool), BathymetryError> {
     let name = &var.name;
     let n = values.len();
+    // A single row or column: only surfbreak's own files say the spacing.
+    if n == 1
+        && values[0].is_finite()
+        && let Some(s) = var
+            .attr_number("spacing_m")
+            .filter(|s| s.is_finite() && *s > 0.0)
+    {
+        return Ok((values[0], s, 1, false));
+    }
     if n < 2 {
         return Err(BathymetryError::bad_file(
             path,
