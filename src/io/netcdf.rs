@@ -212,7 +212,8 @@ impl NcVar {
     }
 
     /// Values decoded by the CF conventions (section 8.1 packing, 2.5.1 missing data), as f64
-    /// with NaN where there is no data:
+    /// with NaN where there is no data (signed integers with `_Unsigned = "true"` are first
+    /// read as unsigned):
     /// raw values equal to `_FillValue` or to any of `missing_value`, outside `valid_min`,
     /// `valid_max` or `valid_range` (compared in raw, packed units as CF says), NaN, or equal to
     /// the netCDF default fill of a float/double variable without `_FillValue` are no-data;
@@ -221,11 +222,23 @@ impl NcVar {
     /// `None` when the variable's values were not read.
     pub fn decoded(&self) -> Option<Vec<f64>> {
         let raw = self.values.as_ref()?;
-        let fill = self.attr_number("_FillValue");
+        // `_Unsigned = "true"` on a signed integer variable (netCDF-3's way to store unsigned
+        // data): raw values, fill and missing values are read as unsigned.
+        let wrap = match (self.attr_text("_Unsigned"), self.kind) {
+            (Some(u), Some(k)) if u.trim().eq_ignore_ascii_case("true") => match k {
+                NcKind::Byte => 256.0,
+                NcKind::Short => 65_536.0,
+                NcKind::Int => 4_294_967_296.0,
+                _ => 0.0,
+            },
+            _ => 0.0,
+        };
+        let unsigned = |v: f64| if v < 0.0 { v + wrap } else { v };
+        let fill = self.attr_number("_FillValue").map(unsigned);
         let missing: Vec<f64> = self
             .attr("missing_value")
             .and_then(NcAttr::as_numbers)
-            .map(<[f64]>::to_vec)
+            .map(|m| m.iter().map(|&v| unsigned(v)).collect())
             .unwrap_or_default();
         let (mut vmin, mut vmax) = (f64::NEG_INFINITY, f64::INFINITY);
         if let Some(r) = self.attr("valid_range").and_then(NcAttr::as_numbers)
@@ -250,6 +263,7 @@ impl NcVar {
         Some(
             raw.iter()
                 .map(|&v| {
+                    let v = unsigned(v);
                     let nodata = v.is_nan()
                         || Some(v) == fill
                         || Some(v) == default_fill
@@ -1117,6 +1131,22 @@ mod tests {
         assert_eq!(d[0], 100.0 * 0.01 + 5.0);
         assert!(d[1].is_nan() && d[2].is_nan() && d[3].is_nan());
         assert_eq!(d[4], -250.0 * 0.01 + 5.0);
+        // _Unsigned bytes: raw -1 is 255, raw -128 is 128 (and the fill -1 means 255).
+        let u = NcVar {
+            kind: Some(NcKind::Byte),
+            attrs: vec![
+                ("_Unsigned".into(), NcAttr::text("true")),
+                (
+                    "_FillValue".into(),
+                    NcAttr::Numbers(NcKind::Byte, vec![-1.0]),
+                ),
+            ],
+            values: Some(vec![-128.0, 5.0, -1.0]),
+            ..v.clone()
+        };
+        let d = u.decoded().unwrap();
+        assert_eq!(&d[..2], &[128.0, 5.0]);
+        assert!(d[2].is_nan());
         // A float variable without _FillValue: the netCDF default fill is no-data.
         let mut f = v.clone();
         f.kind = Some(NcKind::Float);
