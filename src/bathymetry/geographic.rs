@@ -200,7 +200,7 @@ pub fn project_geographic(g: &GeographicGrid, source_name: &str) -> Result<Grid,
     let y0 = ymin + 0.5 * ((ymax - ymin) - (ny - 1) as f64 * dy);
     let note = format!(
         "{source_name}: geographic latitude/longitude grid ({nlon} x {nlat} nodes, \
-         {dlon} deg x {dlat} deg) projected to local metres with a transverse Mercator \
+         {dlon:.7} deg x {dlat:.7} deg) projected to local metres with a transverse Mercator \
          projection on the WGS84 ellipsoid about the grid centre (lat {lat0:.6}, lon {lon0:.6}; \
          scale 1; x east, y north, origin at the centre; PROJ: {}), then resampled by bilinear \
          interpolation onto a regular {nx} x {ny} grid of {dx:.3} m x {dy:.3} m inside the \
