@@ -2,4 +2,5 @@
 
 mod util;
 
+mod bathymetry_grid;
 mod cli_contract;
