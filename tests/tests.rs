@@ -2,5 +2,6 @@
 
 mod util;
 
+mod bathymetry_grid;
 mod bathymetry_io;
 mod cli_contract;
