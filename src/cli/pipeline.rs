@@ -47,9 +47,43 @@ pub struct TradeoffArgs {
     pub out: PathBuf,
 }
 
-/// `surfbreak run`.
-pub fn run(_args: RunArgs) -> Result<(), CliError> {
-    Err(CliError::not_implemented("run", 9))
+/// `surfbreak run`: the stages that exist, then the list of those still missing.
+pub fn run(args: RunArgs) -> Result<(), CliError> {
+    if !args.scenario.is_empty() || args.fidelity.is_some() || args.shard.is_some() {
+        return Err(CliError::not_implemented(
+            "run --scenario/--fidelity/--shard",
+            9,
+        ));
+    }
+    let pipeline = surfbreak::pipeline::Pipeline::load(&args.pipeline)?;
+    let s = surfbreak::pipeline::run_pipeline(&pipeline, &args.out)?;
+    eprintln!(
+        "{}: {} swell scenarios; site gridded to {} ({} x {} nodes, {} no-data)",
+        args.pipeline.display(),
+        s.scenarios,
+        s.grid_path.display(),
+        s.grid_shape.0,
+        s.grid_shape.1,
+        s.nodata_cells
+    );
+    for (stage, secs) in &s.stages_run {
+        eprintln!("  done: {stage} ({secs:.2} s)");
+    }
+    for (stage, issue) in &s.stages_missing {
+        eprintln!("  not implemented yet: {stage} (issue {issue})");
+    }
+    if args.json {
+        super::common::print_json(&serde_json::json!({
+            "scenarios": s.scenarios,
+            "grid": s.grid_path,
+            "nx": s.grid_shape.0,
+            "ny": s.grid_shape.1,
+            "nodata_cells": s.nodata_cells,
+            "stages_run": s.stages_run.iter().map(|(n, t)| serde_json::json!({"stage": n, "wall_s": t})).collect::<Vec<_>>(),
+            "stages_missing": s.stages_missing.iter().map(|(n, i)| serde_json::json!({"stage": n, "issue": i})).collect::<Vec<_>>(),
+        }))?;
+    }
+    Ok(())
 }
 
 /// `surfbreak merge`.

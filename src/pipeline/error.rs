@@ -1,21 +1,32 @@
-//! Errors of the `pipeline` stage.
+//! Errors of the pipeline.
 
-/// Errors of the `pipeline` stage.
+/// Errors of the pipeline: a bad pipeline file, or a stage that failed.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum PipelineError {
-    /// An input value is out of range or malformed; the message names the field.
+    /// A key or value of the pipeline file is wrong; the message names it.
     #[error("{field}: {message}")]
     InvalidInput {
-        /// The file, field or option at fault.
+        /// The file and key at fault.
         field: String,
         /// What was wrong and what was expected.
         message: String,
+    },
+    /// A stage failed.
+    #[error("stage {stage}: {source}")]
+    Stage {
+        /// The stage.
+        stage: String,
+        /// What went wrong there.
+        source: Box<crate::Error>,
     },
 }
 
 impl crate::ErrorClass for PipelineError {
     fn is_bad_input(&self) -> bool {
-        matches!(self, PipelineError::InvalidInput { .. })
+        match self {
+            PipelineError::InvalidInput { .. } => true,
+            PipelineError::Stage { source, .. } => source.is_bad_input(),
+        }
     }
 }

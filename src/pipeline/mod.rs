@@ -5,6 +5,8 @@
 
 pub mod config;
 mod error;
+pub mod run;
 
 pub use config::{Pipeline, SiteSource, Swell};
 pub use error::PipelineError;
+pub use run::{RunSummary, run_pipeline};
