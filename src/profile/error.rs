@@ -14,6 +14,16 @@ pub enum ProfileError {
     },
 }
 
+impl ProfileError {
+    /// Bad input naming `field`.
+    pub fn invalid(field: impl Into<String>, message: impl Into<String>) -> Self {
+        Self::InvalidInput {
+            field: field.into(),
+            message: message.into(),
+        }
+    }
+}
+
 impl crate::ErrorClass for ProfileError {
     fn is_bad_input(&self) -> bool {
         matches!(self, ProfileError::InvalidInput { .. })

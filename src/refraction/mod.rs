@@ -1,8 +1,28 @@
-//! Refraction-shoaling field over a grid (eikonal phase, energy flux), wave rays and the
-//! breaking peak (BRIEF section 3, eq. 1-5).
+//! Refraction-shoaling field over a grid (eikonal phase, energy flux), wave rays, the breaking
+//! peak and the orthogonal through it (BRIEF section 3, eq. 1-5).
 //!
-//! Filled by issue 4.
+//! - [`refract`]: the stationary monochromatic field of one [`Swell`] over a
+//!   [`Grid`](crate::bathymetry::Grid) ([`RefractionField`]): phase from the eikonal equation
+//!   ([`eikonal`](self) by fast marching), direction `grad S / |grad S|`, height from energy-flux
+//!   conservation with depth-limited breaking.
+//! - [`rays`]: RK4 ray tracing, the independent cross-check and the engine of orthogonals.
+//! - [`breaking_peak`]: the breaking node the wave reaches first.
+//! - [`orthogonal_through`]: the ray through a point, from the grid edge to the shoreline.
+//! - [`map`]: a PNG map of depth, wave height and orthogonals.
 
+mod eikonal;
+mod energy;
 mod error;
+mod field;
+pub mod map;
+mod orthogonal;
+mod peak;
+pub mod rays;
 
 pub use error::RefractionError;
+pub use field::{
+    FieldSample, RefractionField, RefractionParams, RefractionReport, Swell, nautical_from_deg,
+    refract,
+};
+pub use orthogonal::{Orthogonal, OrthogonalPoint, orthogonal_through};
+pub use peak::{Peak, breaking_peak};

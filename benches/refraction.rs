@@ -1,0 +1,91 @@
+//! Refraction benchmarks (issue 4): one swell on a 500 x 500 grid, and the study's 120-swell
+//! matrix (BRIEF section 3) on a grid the size of the default site (150 x 150 nodes), in
+//! parallel over swells with rayon (the pipeline's pattern). Each swell is the field, the
+//! breaking peak and the orthogonal through it.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use rayon::prelude::*;
+use std::hint::black_box;
+
+use surfbreak::bathymetry::{CoordinateSystem, Grid, GridSpec};
+use surfbreak::refraction::rays::{RayMedium, RayParams};
+use surfbreak::refraction::{RefractionParams, Swell, breaking_peak, orthogonal_through, refract};
+
+/// An east-facing beach (land to the west, 1:50 to about 15 m at the east edge) with an
+/// elliptic ebb-tidal-delta lobe, like the default site in size: n x n nodes over 1.5 km.
+fn site(n: usize) -> Grid {
+    let d = 1500.0 / (n - 1) as f64;
+    let spec = GridSpec {
+        x0_m: 0.0,
+        y0_m: 0.0,
+        dx_m: d,
+        dy_m: d,
+        nx: n,
+        ny: n,
+    };
+    Grid::from_fn(spec, CoordinateSystem::default(), |x, y| {
+        let base = 2.0 - (x - 100.0) / 80.0;
+        let r = ((x - 650.0) / 300.0).hypot((y - 750.0) / 200.0);
+        let lobe = if r < 1.0 {
+            6.0 * (0.5 * std::f64::consts::PI * r).cos().powi(2)
+        } else {
+            0.0
+        };
+        Some(base.max(-16.0) + lobe)
+    })
+}
+
+fn one_swell(g: &Grid, sw: &Swell) -> Option<(f64, f64, f64)> {
+    let f = refract(g, sw, &RefractionParams::default()).ok()?;
+    let pk = breaking_peak(&f)?;
+    let m = RayMedium::from_field(&f);
+    let o = orthogonal_through(&f, &m, pk.x_m, pk.y_m, &RayParams::for_field(&f)).ok()?;
+    Some((pk.x_m, pk.y_m, o.length_m()))
+}
+
+fn matrix() -> Vec<Swell> {
+    let mut v = Vec::new();
+    for h in 0..6 {
+        for t in 0..4 {
+            for d in 0..5 {
+                v.push(Swell {
+                    height_m: 1.0 + 0.2 * h as f64,
+                    period_s: 10.0 + t as f64,
+                    direction_deg: 60.0 + 10.0 * d as f64,
+                    tide_m: 0.0,
+                });
+            }
+        }
+    }
+    v
+}
+
+fn bench(c: &mut Criterion) {
+    let big = site(500);
+    let sw = Swell {
+        height_m: 1.5,
+        period_s: 12.0,
+        direction_deg: 80.0,
+        tide_m: 0.0,
+    };
+    let mut g = c.benchmark_group("refraction");
+    g.sample_size(10);
+    g.bench_function("refract_one_swell_500x500", |b| {
+        b.iter(|| black_box(one_swell(&big, &sw)))
+    });
+    let small = site(150);
+    g.bench_function("refract_one_swell_150x150", |b| {
+        b.iter(|| black_box(one_swell(&small, &sw)))
+    });
+    let swells = matrix();
+    g.bench_function("refract_120_swells_150x150_rayon", |b| {
+        b.iter(|| {
+            let peaks: Vec<_> = swells.par_iter().map(|s| one_swell(&small, s)).collect();
+            black_box(peaks)
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

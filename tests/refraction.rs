@@ -1,0 +1,547 @@
+//! Issue 4: refraction field, rays, orthogonals, the breaking peak and the beach profile,
+//! checked against linear theory (BRIEF eq. 1-5) and against independent ray tracing.
+
+use std::f64::consts::PI;
+
+use surfbreak::ErrorClass;
+use surfbreak::bathymetry::{CoordinateSystem, Grid, GridSpec};
+use surfbreak::profile::{ProfileParams, extract_profile, fit_sections};
+use surfbreak::refraction::rays::{RayMedium, RayParams, trace_ray};
+use surfbreak::refraction::{
+    RefractionField, RefractionParams, Swell, breaking_peak, nautical_from_deg, orthogonal_through,
+    refract,
+};
+use surfbreak::waves::linear_wave;
+
+use crate::util;
+
+fn spec(nx: usize, ny: usize, d: f64) -> GridSpec {
+    GridSpec {
+        x0_m: 0.0,
+        y0_m: 0.0,
+        dx_m: d,
+        dy_m: d,
+        nx,
+        ny,
+    }
+}
+
+/// A plane beach: depth 12 m at x = 0 falling at 1:100 to the shoreline at x = 1200 m, land
+/// beyond; contours parallel to y.
+fn plane_beach(cell: f64) -> Grid {
+    let n = (1400.0 / cell) as usize + 1;
+    let ny = (2000.0 / cell) as usize + 1;
+    Grid::from_fn(spec(n, ny, cell), CoordinateSystem::default(), |x, _| {
+        Some(-12.0 + 0.01 * x)
+    })
+}
+
+/// Snell (eq. 3) and shoaling-refraction (eq. 4) on the plane beach for a swell at the
+/// offshore boundary (x = 0, h = 12 m) travelling at `theta0` to the shore normal: returns the
+/// direction of travel (angle from +x) and the height at depth h.
+fn plane_beach_theory(swell: &Swell, h0: f64, h: f64) -> (f64, f64) {
+    let w0 = linear_wave(swell.period_s, h0).unwrap();
+    let w = linear_wave(swell.period_s, h).unwrap();
+    let (px, py) = swell.propagation();
+    let th0 = py.atan2(px);
+    let th = (w0.k_per_m * th0.sin() / w.k_per_m).asin();
+    let hgt = swell.height_m
+        * (w0.group_velocity_m_s / w.group_velocity_m_s).sqrt()
+        * (th0.cos() / th.cos()).sqrt();
+    (th, hgt)
+}
+
+fn swell(h: f64, t: f64, d: f64) -> Swell {
+    Swell {
+        height_m: h,
+        period_s: t,
+        direction_deg: d,
+        tide_m: 0.0,
+    }
+}
+
+#[test]
+fn issue_4_plane_beach_follows_snell_and_shoaling_and_breaks_at_gamma() {
+    let g = plane_beach(10.0);
+    // From 240 deg: travelling towards 60 deg (ENE), 30 deg from the shore normal.
+    let sw = swell(1.0, 10.0, 240.0);
+    let f = refract(&g, &sw, &RefractionParams::default()).unwrap();
+    assert!((f.report.reference_depth_m - 12.0).abs() < 1e-9);
+    // Breaking depth from theory: H(h)/h = gamma, by bisection on h.
+    let gamma = 0.78;
+    let (mut lo, mut hi) = (0.1, 12.0);
+    for _ in 0..100 {
+        let mid = 0.5 * (lo + hi);
+        if plane_beach_theory(&sw, 12.0, mid).1 / mid > gamma {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let hb = 0.5 * (lo + hi);
+    let xb = (12.0 - hb) / 0.01;
+    let (mut worst_dir, mut worst_h) = (0.0f64, 0.0f64);
+    for j in (10..f.spec.ny - 10).step_by(7) {
+        for i in 0..f.spec.nx {
+            let x = f.x(i);
+            let h = 12.0 - 0.01 * x;
+            if x > xb - 30.0 || h <= 0.5 {
+                continue; // seaward of breaking only
+            }
+            let (th, hgt) = plane_beach_theory(&sw, 12.0, h);
+            let want = nautical_from_deg(th.cos(), th.sin());
+            let got = f.wave_direction_deg()[(j, i)];
+            worst_dir = worst_dir.max((got - want).abs());
+            worst_h = worst_h.max((f.wave_height_m[(j, i)] / hgt - 1.0).abs());
+        }
+    }
+    // Tolerances from the issue: 0.5 deg, 2 %.
+    assert!(worst_dir < 0.5, "direction error {worst_dir} deg");
+    assert!(worst_h < 0.02, "height error {worst_h}");
+    // Breaking starts within one cell of the theoretical breaking line, on every row.
+    for j in (5..f.spec.ny - 5).step_by(20) {
+        let first = (0..f.spec.nx).find(|&i| f.breaking[(j, i)]).unwrap();
+        assert!(
+            (f.x(first) - xb).abs() <= 10.0 + 1e-9,
+            "row {j}: breaks at x = {}, theory {xb}",
+            f.x(first)
+        );
+    }
+    let pk = breaking_peak(&f).unwrap();
+    assert!((pk.x_m - xb).abs() <= 10.0 + 1e-9, "{pk:?} vs {xb}");
+    assert!((pk.wave_height_m / pk.depth_m - gamma).abs() < 1e-12);
+    // Heights never exceed gamma h and are finite on every wet node.
+    for ((h, d), w) in f
+        .wave_height_m
+        .iter()
+        .zip(f.depth_m.iter())
+        .zip(f.wet.iter())
+    {
+        if *w {
+            assert!(h.is_finite() && *h <= gamma * d + 1e-12);
+        } else {
+            assert!(h.is_nan());
+        }
+    }
+}
+
+#[test]
+fn issue_4_plane_beach_orthogonal_matches_the_analytic_ray() {
+    let g = plane_beach(10.0);
+    let sw = swell(1.0, 10.0, 240.0);
+    let f = refract(&g, &sw, &RefractionParams::default()).unwrap();
+    let medium = RayMedium::from_field(&f);
+    let (xp, yp) = (600.0, 1000.0);
+    let o = orthogonal_through(&f, &medium, xp, yp, &RayParams::for_field(&f)).unwrap();
+    assert!(o.reaches_edge);
+    // Analytic ray: dy/dx = tan(theta(x)), integrated from x_p by Simpson's rule (fine steps).
+    let tan_at = |x: f64| {
+        let (th, _) = plane_beach_theory(&sw, 12.0, 12.0 - 0.01 * x);
+        th.tan()
+    };
+    let y_of = |x: f64| {
+        let n = 2000;
+        let hh = (x - xp) / n as f64;
+        let mut acc = tan_at(xp) + tan_at(x);
+        for q in 1..n {
+            let w = if q % 2 == 1 { 4.0 } else { 2.0 };
+            acc += w * tan_at(xp + q as f64 * hh);
+        }
+        yp + acc * hh / 3.0
+    };
+    let first = o.points[0];
+    assert!(
+        first.x_m.abs() < 1e-6,
+        "seaward end at the grid edge: {first:?}"
+    );
+    let last = *o.points.last().unwrap();
+    // Shoreward end within two cells of the shoreline (the last fully wet cell).
+    assert!(last.x_m > 1200.0 - 20.0 && last.depth_m < 0.25, "{last:?}");
+    let mut worst = 0.0f64;
+    for p in o.points.iter().step_by(5) {
+        if p.x_m > 1195.0 {
+            continue;
+        }
+        worst = worst.max((p.y_m - y_of(p.x_m)).abs());
+    }
+    assert!(
+        worst < 10.0,
+        "orthogonal off the analytic ray by {worst} m (cell 10 m)"
+    );
+    // s increases shoreward, depth decreases along it.
+    assert!(
+        o.points
+            .windows(2)
+            .all(|w| w[1].s_m > w[0].s_m && w[1].x_m > w[0].x_m)
+    );
+    assert!((o.length_m() - o.points.last().unwrap().s_m).abs() < 1e-12);
+}
+
+/// A smooth circular shoal (5.5 m high, radius 250 m) on a 1:100 slope; contours curve and rays
+/// focus behind it into a caustic.
+fn shoal_on_slope(cell: f64) -> Grid {
+    let nx = (1600.0 / cell) as usize + 1;
+    let ny = (1600.0 / cell) as usize + 1;
+    Grid::from_fn(spec(nx, ny, cell), CoordinateSystem::default(), |x, y| {
+        let r = (x - 600.0).hypot(y - 800.0);
+        let bump = if r < 250.0 {
+            5.5 * (0.5 * PI * r / 250.0).cos().powi(2)
+        } else {
+            0.0
+        };
+        Some(-15.0 + 0.01 * x + bump)
+    })
+}
+
+#[test]
+fn issue_4_shoal_eikonal_agrees_with_rays_and_ray_tubes_conserve_flux() {
+    let g = shoal_on_slope(10.0);
+    let sw = swell(1.0, 12.0, 270.0);
+    let f = refract(&g, &sw, &RefractionParams::default()).unwrap();
+    // The shoal focuses rays: the solver must see the caustic, warn, and stay finite.
+    assert!(f.report.caustic_nodes > 0, "{:?}", f.report);
+    assert!(f.report.warnings.iter().any(|w| w.contains("caustic")));
+    assert!(
+        f.wave_height_m
+            .iter()
+            .zip(f.wet.iter())
+            .all(|(h, w)| !*w || (h.is_finite() && *h >= 0.0))
+    );
+    let medium = RayMedium::from_field(&f);
+    let rp = RayParams {
+        step_m: 2.0,
+        max_steps: 100_000,
+    };
+    // A fan of rays from the offshore edge, 5 m apart, over and around the shoal.
+    let y0: Vec<f64> = (0..=160).map(|q| 400.0 + 5.0 * q as f64).collect();
+    let rays: Vec<_> = y0
+        .iter()
+        .map(|&y| trace_ray(&medium, 0.0, y, 0.0, &rp))
+        .collect();
+    // Each ray's y and angle at given x (rays travel shoreward, x increasing).
+    let at_x = |r: &surfbreak::refraction::rays::Ray, x: f64| -> Option<(f64, f64)> {
+        let k = r.points.iter().position(|p| p.x_m >= x)?;
+        if k == 0 {
+            return Some((r.points[0].y_m, r.points[0].theta_rad));
+        }
+        let (a, b) = (r.points[k - 1], r.points[k]);
+        let t = (x - a.x_m) / (b.x_m - a.x_m);
+        Some((
+            a.y_m + t * (b.y_m - a.y_m),
+            a.theta_rad + t * (b.theta_rad - a.theta_rad),
+        ))
+    };
+    let cg0 = linear_wave(12.0, 15.0).unwrap().group_velocity_m_s;
+    let (mut n_dir, mut worst_dir) = (0, 0.0f64);
+    let (mut n_flux, mut worst_flux) = (0, 0.0f64);
+    // Rays in a tube are "not crossed" up to x when the spacing to both neighbours has stayed
+    // above 40 % of the initial spacing all the way (well away from the caustic).
+    let mut alive = vec![true; rays.len()];
+    for xs in (1..=110).map(|q| 10.0 * q as f64) {
+        let samples: Vec<Option<(f64, f64)>> = rays.iter().map(|r| at_x(r, xs)).collect();
+        for q in 1..rays.len() - 1 {
+            let (Some(a), Some(b), Some(c)) = (samples[q - 1], samples[q], samples[q + 1]) else {
+                alive[q] = false;
+                continue;
+            };
+            if b.0 - a.0 < 2.0 || c.0 - b.0 < 2.0 {
+                alive[q] = false;
+            }
+            if !alive[q] {
+                continue;
+            }
+            let Some(fs) = f.sample(xs, b.0) else {
+                continue;
+            };
+            // Direction: eikonal field vs the ray.
+            let ang = fs.direction.1.atan2(fs.direction.0);
+            let dd = (ang - b.1).to_degrees().abs();
+            worst_dir = worst_dir.max(dd);
+            n_dir += 1;
+            // Energy flux along the tube (eq. 4): b = dy cos(theta), b0 = 10 m (normal incidence).
+            let depth = fs.depth_m;
+            let cg = linear_wave(12.0, depth).unwrap().group_velocity_m_s;
+            let tube = (c.0 - a.0) * b.1.cos();
+            let h_ray = sw.height_m * (cg0 / cg).sqrt() * (10.0 / tube).sqrt();
+            if h_ray < 0.6 * 0.78 * depth {
+                worst_flux = worst_flux.max((fs.wave_height_m / h_ray - 1.0).abs());
+                n_flux += 1;
+            }
+        }
+    }
+    assert!(n_dir > 3000 && n_flux > 3000, "{n_dir} {n_flux}");
+    assert!(worst_dir < 1.0, "eikonal vs rays: {worst_dir} deg");
+    assert!(
+        worst_flux < 0.02,
+        "grid energy flux vs ray tubes: {worst_flux}"
+    );
+}
+
+fn peak_of(cell: f64) -> (f64, f64) {
+    let g = shoal_on_slope(cell);
+    let sw = swell(1.5, 12.0, 270.0);
+    let f = refract(&g, &sw, &RefractionParams::default()).unwrap();
+    let p = breaking_peak(&f).unwrap();
+    (p.x_m, p.y_m)
+}
+
+#[test]
+fn issue_4_peak_converges_when_the_cell_is_halved() {
+    let (a, b) = (peak_of(10.0), peak_of(5.0));
+    let d = (a.0 - b.0).hypot(a.1 - b.1);
+    // The peak is on the shoal (not on the plain beach's breaker line).
+    assert!((a.0 - 600.0).hypot(a.1 - 800.0) < 250.0, "{a:?}");
+    assert!(
+        d < 10.0,
+        "peak moved {d} m between 10 m and 5 m cells: {a:?} {b:?}"
+    );
+}
+
+fn is_bad_input<T: std::fmt::Debug>(
+    r: Result<T, surfbreak::refraction::RefractionError>,
+) -> String {
+    let e = r.unwrap_err();
+    assert!(e.is_bad_input(), "{e}");
+    e.to_string()
+}
+
+#[test]
+fn issue_4_bad_input_is_reported_as_bad_input() {
+    let g = plane_beach(20.0);
+    let p = RefractionParams::default();
+    // From the east: travelling away from the shore (it comes from land).
+    let m = is_bad_input(refract(&g, &swell(1.0, 10.0, 90.0), &p));
+    assert!(m.contains("land"), "{m}");
+    assert!(is_bad_input(refract(&g, &swell(1.0, 0.0, 270.0), &p)).contains("--period"));
+    assert!(is_bad_input(refract(&g, &swell(1.0, -3.0, 270.0), &p)).contains("--period"));
+    // 12 m offshore: 0.78 x 12 = 9.36 m is the limit.
+    assert!(is_bad_input(refract(&g, &swell(9.5, 10.0, 270.0), &p)).contains("breaking limit"));
+    let mut dry = swell(1.0, 10.0, 270.0);
+    dry.tide_m = -20.0;
+    assert!(is_bad_input(refract(&g, &dry, &p)).contains("under water"));
+    let empty = Grid::from_fn(spec(10, 10, 10.0), CoordinateSystem::default(), |_, _| None);
+    assert!(is_bad_input(refract(&empty, &swell(1.0, 10.0, 270.0), &p)).contains("no-data"));
+    // --through outside the grid and on land.
+    let f = refract(&g, &swell(1.0, 10.0, 270.0), &p).unwrap();
+    let m = RayMedium::from_field(&f);
+    let rp = RayParams::for_field(&f);
+    assert!(is_bad_input(orthogonal_through(&f, &m, -50.0, 100.0, &rp)).contains("outside"));
+    assert!(is_bad_input(orthogonal_through(&f, &m, 1300.0, 100.0, &rp)).contains("land"));
+}
+
+#[test]
+fn issue_4_same_input_gives_bit_identical_fields() {
+    let g = shoal_on_slope(20.0);
+    let sw = swell(1.5, 12.0, 260.0);
+    let a = refract(&g, &sw, &RefractionParams::default()).unwrap();
+    let b = refract(&g, &sw, &RefractionParams::default()).unwrap();
+    let bits = |f: &RefractionField| -> Vec<u64> {
+        f.wave_height_m
+            .iter()
+            .chain(f.phase_rad.iter())
+            .map(|v| v.to_bits())
+            .collect()
+    };
+    assert_eq!(bits(&a), bits(&b));
+}
+
+#[test]
+fn issue_4_profile_of_a_plane_beach_orthogonal_has_one_section() {
+    let g = plane_beach(10.0);
+    let sw = swell(1.0, 10.0, 255.0);
+    let f = refract(&g, &sw, &RefractionParams::default()).unwrap();
+    let m = RayMedium::from_field(&f);
+    let o = orthogonal_through(&f, &m, 600.0, 1000.0, &RayParams::for_field(&f)).unwrap();
+    let line: Vec<(f64, f64)> = o.points.iter().map(|p| (p.x_m, p.y_m)).collect();
+    let prof = extract_profile(&g, &line, 0.0, &ProfileParams::with_spacing(5.0)).unwrap();
+    // The beach face is followed 3 m above the water: to x = 1500 (land is 1:100 too), or the
+    // grid edge at x = 1400.
+    let last = prof.points.last().unwrap();
+    assert!(last.x_m > 1390.0, "{last:?}");
+    // Shoreline where x = 1200 along the line.
+    let s_sh = prof.shoreline_s_m.unwrap();
+    let p_sh = prof
+        .points
+        .iter()
+        .min_by(|a, b| (a.s_m - s_sh).abs().total_cmp(&(b.s_m - s_sh).abs()))
+        .unwrap();
+    assert!((p_sh.x_m - 1200.0).abs() < 6.0, "{p_sh:?}");
+    // One section, and its slope along the oblique orthogonal is 1:100 times cos(theta) of the
+    // local ray angle, i.e. between 1:100 (normal) and 1:100/cos(15 deg) offshore.
+    let wet: Vec<_> = prof.points.iter().filter(|p| p.depth_m > 0.0).collect();
+    let s: Vec<f64> = wet.iter().map(|p| p.s_m).collect();
+    let d: Vec<f64> = wet.iter().map(|p| p.depth_m).collect();
+    let sec = fit_sections(&s, &d, 4, 4);
+    assert!(sec.len() <= 2, "{sec:#?}");
+    let g0 = sec[0].gradient_denominator();
+    assert!(
+        g0 > 100.0 && g0 < 100.0 / (15f64.to_radians().cos()) + 0.5,
+        "{g0}"
+    );
+}
+
+// ----- command line -----
+
+/// A plane-beach grid as CSV `x,y,elevation` in a test directory.
+fn write_plane_beach_csv(dir: &std::path::Path) -> std::path::PathBuf {
+    let g = plane_beach(20.0);
+    let mut s = String::from("x,y,elevation\n");
+    for j in 0..g.ny() {
+        for i in 0..g.nx() {
+            s.push_str(&format!("{},{},{}\n", g.x(i), g.y(j), g.get(j, i).unwrap()));
+        }
+    }
+    let p = dir.join("beach.csv");
+    std::fs::write(&p, s).unwrap();
+    p
+}
+
+#[test]
+fn issue_4_refract_rejects_a_bad_period_before_reading_the_grid() {
+    let o = util::run(&[
+        "refract",
+        "--grid",
+        "no-such.csv",
+        "--height",
+        "1",
+        "--period",
+        "0",
+        "--direction",
+        "270",
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", util::stderr(&o));
+    assert!(util::stderr(&o).contains("--period"));
+    let o = util::run(&[
+        "refract",
+        "--grid",
+        "no-such.csv",
+        "--height",
+        "1",
+        "--period",
+        "10",
+        "--direction",
+        "270",
+        "--through",
+        "1,2,3",
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", util::stderr(&o));
+}
+
+#[test]
+#[ignore = "needs read_grid from bathy-io"]
+fn issue_4_refract_and_profile_commands_write_their_outputs() {
+    let dir = util::temp_dir("refract-cli");
+    let grid = write_plane_beach_csv(&dir);
+    let grid_s = grid.to_str().unwrap();
+    let out = dir.join("out");
+    let probe = dir.join("probe.csv");
+    std::fs::write(&probe, "x,y\n400,1000\n1350,1000\n").unwrap();
+    let o = util::run(&[
+        "refract",
+        "--grid",
+        grid_s,
+        "--height",
+        "1",
+        "--period",
+        "10",
+        "--direction",
+        "240",
+        "--out",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", util::stderr(&o));
+    let v = util::json(&o);
+    for k in [
+        "peak_x_m",
+        "peak_y_m",
+        "peak_depth_m",
+        "peak_wave_height_m",
+        "orthogonal_length_m",
+    ] {
+        assert!(v[k].is_number(), "{k}: {v}");
+    }
+    // Breaking depth for H0 = 1 m, T = 10 s, 30 deg at 12 m: about 1.3-1.6 m by eq. 4-5.
+    let hb = v["peak_depth_m"].as_f64().unwrap();
+    assert!(hb > 1.0 && hb < 2.0, "{v}");
+    for f in [
+        "field.nc",
+        "orthogonal.csv",
+        "orthogonal.geojson",
+        "map.png",
+    ] {
+        assert!(out.join(f).exists(), "{f}");
+    }
+    let csv = std::fs::read_to_string(out.join("orthogonal.csv")).unwrap();
+    assert!(csv.starts_with("s_m,x_m,y_m,depth_m\n"));
+    // Probe CSV on stdout without --json; the land point has empty values.
+    let o = util::run(&[
+        "refract",
+        "--grid",
+        grid_s,
+        "--height",
+        "1",
+        "--period",
+        "10",
+        "--direction",
+        "240",
+        "--out",
+        out.to_str().unwrap(),
+        "--probe",
+        probe.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", util::stderr(&o));
+    let text = util::stdout(&o);
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines[0], "x,y,depth_m,wave_height_m,wave_direction_deg");
+    assert!(lines[1].starts_with("400,1000,8"));
+    assert_eq!(lines[2], "1350,1000,,,");
+    // Profile.
+    let prof = dir.join("profile.csv");
+    let o = util::run(&[
+        "profile",
+        "--grid",
+        grid_s,
+        "--orthogonal",
+        out.join("orthogonal.csv").to_str().unwrap(),
+        "--spacing",
+        "5",
+        "--out",
+        prof.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", util::stderr(&o));
+    let v = util::json(&o);
+    assert!((v["water_level_m"].as_f64().unwrap()).abs() < 1e-6, "{v}");
+    assert!(
+        std::fs::read_to_string(&prof)
+            .unwrap()
+            .starts_with("s_m,x_m,y_m,depth_m\n")
+    );
+    // Bad input exits 2: from land, --through on land, outside.
+    for extra in [
+        ["--height", "1", "--direction", "90"],
+        ["--height", "1", "--direction", "240"],
+        ["--height", "1", "--direction", "240"],
+        ["--height", "20", "--direction", "240"],
+    ]
+    .iter()
+    .zip([None, Some("1350,1000"), Some("-10,1000"), None])
+    {
+        let mut a = vec![
+            "refract",
+            "--grid",
+            grid_s,
+            "--period",
+            "10",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        a.extend(extra.0.iter().copied());
+        if let Some(t) = extra.1 {
+            a.extend(["--through", t]);
+        }
+        let o = util::run(&a);
+        assert_eq!(o.status.code(), Some(2), "{a:?}: {}", util::stderr(&o));
+    }
+}
