@@ -405,7 +405,7 @@ pub fn profile(args: ProfileArgs) -> Result<(), CliError> {
     let s: Vec<f64> = wet.iter().map(|p| p.s_m).collect();
     let d: Vec<f64> = wet.iter().map(|p| p.depth_m).collect();
     let min_pts = ((20.0 / args.spacing).ceil() as usize).max(3);
-    let sections = fit_sections(&s, &d, 4, min_pts);
+    let sections = fit_sections(&s, &d, 4, min_pts, 0.05);
     let brk = through.and_then(|(x, y)| {
         let sb = prof.nearest_s(x, y)?;
         let slope = prof.local_slope(sb, args.gradient_window.max(args.spacing));

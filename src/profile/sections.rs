@@ -87,13 +87,17 @@ impl Prefix {
 }
 
 /// Fit at most `max_sections` straight sections, each at least `min_points` points long, to
-/// depth `d` against distance `s` (increasing). Returns the sections in order; empty when there
-/// are fewer than `min_points` points.
+/// depth `d` against distance `s` (increasing). The number of sections is the fewest whose
+/// overall rms misfit is within `tolerance_m` (use the survey accuracy, e.g. 0.05 m: a smooth
+/// curve is not cut into pieces finer than the data can show); when no number reaches it, the
+/// one the BIC prefers. Returns the sections in order; empty when there are fewer than
+/// `min_points` points.
 pub fn fit_sections(
     s: &[f64],
     d: &[f64],
     max_sections: usize,
     min_points: usize,
+    tolerance_m: f64,
 ) -> Vec<SlopeSection> {
     let n = s.len().min(d.len());
     let min_points = min_points.max(2);
@@ -107,6 +111,7 @@ pub fn fit_sections(
     let mut cost = vec![vec![inf; n + 1]; kmax + 1];
     let mut arg = vec![vec![0usize; n + 1]; kmax + 1];
     cost[0][0] = 0.0;
+    #[allow(clippy::needless_range_loop)] // k indexes both the previous and the current row
     for k in 1..=kmax {
         for b in (k * min_points)..=n {
             let mut best = inf;
@@ -135,13 +140,17 @@ pub fn fit_sections(
     };
     let mut best_k = 1;
     let mut best_bic = inf;
-    for k in 1..=kmax {
-        let rss = cost[k][n].max(1e-12 * scale * nf);
+    let within = (1..=kmax).find(|&k| (cost[k][n] / nf).sqrt() <= tolerance_m);
+    for (k, row) in cost.iter().enumerate().skip(1) {
+        let rss = row[n].max(1e-12 * scale * nf);
         let bic = nf * (rss / nf).ln() + (3 * k - 1) as f64 * nf.ln();
         if bic < best_bic - 1e-9 {
             best_bic = bic;
             best_k = k;
         }
+    }
+    if let Some(k) = within {
+        best_k = k;
     }
     // Backtrack.
     let mut bounds = Vec::with_capacity(best_k);
@@ -206,7 +215,7 @@ mod tests {
             .iter()
             .map(|&x| depth(x) + 0.05 * noise(&mut seed))
             .collect();
-        let sec = fit_sections(&s, &d, 5, 5);
+        let sec = fit_sections(&s, &d, 5, 5, 0.0);
         assert_eq!(sec.len(), 3, "{sec:#?}");
         let g: Vec<f64> = sec.iter().map(|x| x.gradient_denominator()).collect();
         for (got, want) in g.iter().zip([320.0, 22.0, 77.0]) {
@@ -219,7 +228,7 @@ mod tests {
             .iter()
             .map(|&x| 5.0 - x / 100.0 + 0.01 * noise(&mut seed))
             .collect();
-        let one = fit_sections(&s, &d1, 5, 5);
+        let one = fit_sections(&s, &d1, 5, 5, 0.0);
         assert_eq!(one.len(), 1, "{one:#?}");
         assert!((one[0].slope - 0.01).abs() < 1e-4);
     }

@@ -130,6 +130,7 @@ fn push_neighbours(
     }
 }
 
+#[allow(clippy::too_many_arguments)] // a hot inner helper: plain values, no struct
 /// The upwind term of one axis: coefficient alpha and offset T in `alpha (S - T)`,
 /// plus the value of the nearest upwind node.
 fn axis_term(

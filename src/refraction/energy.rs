@@ -62,30 +62,58 @@ pub(crate) fn transport(inp: &EnergyInputs<'_>, h: &mut [f64], breaking: &mut [b
             continue;
         }
         let (j, i) = (c / nx, c % nx);
-        let den = ux.abs() / dx + uy.abs() / dy;
-        let mut num = 0.0;
-        // x: the upwind neighbour and the component of its direction pointing at c.
-        if ux > 0.0 && i > 0 {
-            let nb = c - 1;
-            if done[nb] {
-                num += p[nb] * inp.ux[nb].max(0.0) / dx;
-            }
-        } else if ux < 0.0 && i + 1 < nx {
-            let nb = c + 1;
-            if done[nb] {
-                num += p[nb] * (-inp.ux[nb]).max(0.0) / dx;
-            }
-        }
-        if uy > 0.0 && j > 0 {
-            let nb = c - nx;
-            if done[nb] {
-                num += p[nb] * inp.uy[nb].max(0.0) / dy;
-            }
-        } else if uy < 0.0 && j + 1 < ny {
-            let nb = c + nx;
-            if done[nb] {
-                num += p[nb] * (-inp.uy[nb]).max(0.0) / dy;
-            }
+        // Per axis: (coefficient of p_c, inflow) from the upwind neighbours, second order
+        // (3 G_c - 4 G_1 + G_2) / (2 h) where two upwind nodes are solved, else first order.
+        let axis =
+            |u: f64, comp: &[f64], pos: usize, len: usize, stride: usize, h: f64| -> (f64, f64) {
+                let a = u.abs();
+                if a == 0.0 {
+                    return (0.0, 0.0);
+                }
+                let sgn = u.signum();
+                let up = |d: usize| -> Option<f64> {
+                    let ok = if sgn > 0.0 { pos >= d } else { pos + d < len };
+                    if !ok {
+                        return None;
+                    }
+                    let nb = if sgn > 0.0 {
+                        c - d * stride
+                    } else {
+                        c + d * stride
+                    };
+                    done[nb].then(|| p[nb] * (sgn * comp[nb]).max(0.0))
+                };
+                match (up(1), up(2)) {
+                    (Some(g1), Some(g2)) if g2 > 0.0 && g1 > 0.0 => {
+                        (1.5 * a / h, (2.0 * g1 - 0.5 * g2) / h)
+                    }
+                    (Some(g1), _) => (a / h, g1 / h),
+                    _ => (a / h, 0.0),
+                }
+            };
+        let (ax, fx) = axis(ux, inp.ux, i, nx, 1, dx);
+        let (ay, fy) = axis(uy, inp.uy, j, ny, nx, dy);
+        let mut den = ax + ay;
+        let mut num = fx + fy;
+        if num < 0.0 {
+            // Second-order extrapolation overshot (a steep drop): first order instead.
+            let a1 = |u: f64, h: f64| u.abs() / h;
+            den = a1(ux, dx) + a1(uy, dy);
+            let g1x = if ux > 0.0 && i > 0 && done[c - 1] {
+                p[c - 1] * inp.ux[c - 1].max(0.0)
+            } else if ux < 0.0 && i + 1 < nx && done[c + 1] {
+                p[c + 1] * (-inp.ux[c + 1]).max(0.0)
+            } else {
+                0.0
+            };
+            let g1y = if uy > 0.0 && j > 0 && done[c - nx] {
+                p[c - nx] * inp.uy[c - nx].max(0.0)
+            } else if uy < 0.0 && j + 1 < ny && done[c + nx] {
+                p[c + nx] * (-inp.uy[c + nx]).max(0.0)
+            } else {
+                0.0
+            };
+            num = g1x / dx + g1y / dy;
         }
         let mut pc = if den > 0.0 { num / den } else { 0.0 };
         if !pc.is_finite() || pc < 0.0 {
