@@ -87,5 +87,10 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench);
+criterion_group! {
+    name = benches;
+    // No plots: criterion's plotters backend has no font with this crate's plotters features.
+    config = Criterion::default().without_plots();
+    targets = bench
+}
 criterion_main!(benches);
