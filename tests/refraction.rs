@@ -95,6 +95,7 @@ fn issue_4_plane_beach_follows_snell_and_shoaling_and_breaks_at_gamma() {
             worst_h = worst_h.max((f.wave_height_m[(j, i)] / hgt - 1.0).abs());
         }
     }
+    eprintln!("plane beach: worst direction {worst_dir} deg, height {worst_h}");
     // Tolerances from the issue: 0.5 deg, 2 %.
     assert!(worst_dir < 0.5, "direction error {worst_dir} deg");
     assert!(worst_h < 0.02, "height error {worst_h}");
@@ -164,6 +165,7 @@ fn issue_4_plane_beach_orthogonal_matches_the_analytic_ray() {
         }
         worst = worst.max((p.y_m - y_of(p.x_m)).abs());
     }
+    eprintln!("plane beach orthogonal: worst offset {worst} m");
     assert!(
         worst < 10.0,
         "orthogonal off the analytic ray by {worst} m (cell 10 m)"
@@ -350,6 +352,7 @@ fn peak_of(cell: f64) -> (f64, f64) {
 fn issue_4_peak_converges_when_the_cell_is_halved() {
     let (a, b) = (peak_of(10.0), peak_of(5.0));
     let d = (a.0 - b.0).hypot(a.1 - b.1);
+    eprintln!("peak 10 m: {a:?}, 5 m: {b:?}, moved {d} m");
     // The peak is on the shoal (not on the plain beach's breaker line).
     assert!((a.0 - 600.0).hypot(a.1 - 800.0) < 250.0, "{a:?}");
     assert!(
