@@ -5,3 +5,4 @@ mod util;
 mod bathymetry_grid;
 mod bathymetry_io;
 mod cli_contract;
+mod refraction;
