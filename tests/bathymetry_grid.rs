@@ -565,8 +565,9 @@ fn grid_cli_writes_every_format_and_reports_json() {
         assert_eq!(j["ny"], 141);
         assert_eq!(j["cell_m"], 10.0);
         assert_eq!(j["extrapolated_cells"], 0);
+        // The survey covers the whole site (see data/README.md).
         let nodata = j["nodata_cells"].as_u64().unwrap();
-        assert!(nodata < 81 * 141 / 10, "{j}");
+        assert_eq!(nodata, 0, "{j}");
         let g = surfbreak::bathymetry::read_grid(&out).unwrap();
         assert_eq!((g.nx(), g.ny()), (81, 141));
         assert_eq!(g.nodata_count() as u64, nodata);
@@ -669,6 +670,8 @@ fn default_site_profile_through_the_bar_has_slopes_1_320_1_22_1_77() {
     // them. Sections are taken 20 m clear of the joins (two cells) and of the 1 m contour.
     let j = (site.axis_y_m / 10.0).round() as usize;
     let x_sea = site.x_sea_m;
+    // The survey (boat lines, low-water, shoreline and dune walks) covers the whole site.
+    assert_eq!(g.report.nodata_cells, 0, "{:?}", g.report);
     let east_depth = g.grid.depth(j, g.grid.nx() - 1, 0.0).unwrap();
     assert!(
         (east_depth - 8.5).abs() < 0.2,

@@ -21,7 +21,8 @@
 //!
 //! The survey ([`SurveyPlan`]) imitates the study's (BRIEF section 2): echo-sounder boat lines
 //! kept only where the water is deeper than 1 m below MHW, plus GPS walks along the shoreline
-//! (MHW), along the channel banks and across the beach and dune; every elevation carries
+//! (MHW), along the low-water line (0.8 m below MHW), along the channel banks and across the
+//! beach and dune; every elevation carries
 //! Gaussian noise of 0.05 m from a seeded [`SplitMix64`] generator, so the survey is
 //! reproducible bit for bit.
 
@@ -271,12 +272,18 @@ impl SyntheticDelta {
                 }
             }
         }
-        // 4. GPS walk along the MHW shoreline: the first wet point east of the west edge.
-        let n_walk = (self.y_max_m / plan.walk_step_m + 1e-9).floor() as usize;
-        for j in 0..=n_walk {
-            let y = j as f64 * plan.walk_step_m;
-            if let Some(x) = self.first_crossing(|x| self.elevation_m(x, y), 0.0, self.x_sea_m) {
-                push(x, y, 0.0, &mut out);
+        // 4. GPS walks along the MHW shoreline and, at low tide, along the low-water line: the
+        //    first point at or below that level east of the west edge, on rows offset half a
+        //    step from the transects.
+        let n_walk = (self.y_max_m / plan.walk_step_m).floor() as usize;
+        for level in [0.0, plan.low_water_m] {
+            for j in 0..n_walk {
+                let y = (j as f64 + 0.5) * plan.walk_step_m;
+                if let Some(x) =
+                    self.first_crossing(|x| self.elevation_m(x, y) - level, 0.0, self.x_sea_m)
+                {
+                    push(x, y, level, &mut out);
+                }
             }
         }
         // 5. GPS walks along both channel banks (MHW) through the harbour mouth.
@@ -292,11 +299,10 @@ impl SyntheticDelta {
             }
         }
         // 6. GPS transects across the beach and dune, west to east, dry points only.
-        let n_tr = ((self.y_max_m - 0.5 * plan.transect_spacing_m) / plan.transect_spacing_m)
-            .floor() as usize;
+        let n_tr = (self.y_max_m / plan.transect_spacing_m + 1e-9).floor() as usize;
         let n_step = (self.x_sea_m / plan.transect_step_m).floor() as usize;
         for k in 0..=n_tr {
-            let y = (k as f64 + 0.5) * plan.transect_spacing_m;
+            let y = k as f64 * plan.transect_spacing_m;
             for i in 0..=n_step {
                 let x = i as f64 * plan.transect_step_m;
                 let z = self.elevation_m(x, y);
@@ -347,9 +353,14 @@ pub struct SurveyPlan {
     /// Soundings are kept only where the water is deeper than this below MHW, m (default 1;
     /// BRIEF section 2).
     pub min_depth_m: f64,
-    /// Spacing of GPS points along the shoreline and channel-bank walks, m (default 10).
+    /// Spacing of GPS points along the shoreline, low-water and channel-bank walks, m
+    /// (default 10); the shoreline and low-water walks are at y = 5, 15, ... .
     pub walk_step_m: f64,
-    /// Spacing of the beach/dune GPS transects, m (default 50); transects at y = 25, 75, ... .
+    /// Elevation of the low-water line walked with GPS at low tide, m relative to MHW
+    /// (default -0.8). It closes most of the gap between the shoreline and the 1 m depth
+    /// limit of the boat survey, as the study's extra points along the shallow contours did.
+    pub low_water_m: f64,
+    /// Spacing of the beach/dune GPS transects, m (default 50); transects at y = 0, 50, ... .
     pub transect_spacing_m: f64,
     /// Spacing of points along a transect, m (default 3).
     pub transect_step_m: f64,
@@ -368,6 +379,7 @@ impl Default for SurveyPlan {
             tie_lines_x_m: vec![300.0, 400.0, 500.0, 600.0, 700.0],
             min_depth_m: 1.0,
             walk_step_m: 10.0,
+            low_water_m: -0.8,
             transect_spacing_m: 50.0,
             transect_step_m: 3.0,
             noise_m: 0.05,
