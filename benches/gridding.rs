@@ -3,6 +3,8 @@
 //! `cargo bench --bench gridding`. The soundings are uniform random (SplitMix64, seed 1) over
 //! a 5 km square with a Gaussian shoal on a plane slope; building the input is outside the
 //! timing, building the triangulation and the kd-tree is inside it (it is part of gridding).
+//! Measured 2026-12-14 on the shared 2-core development machine (load 5-9), criterion medians:
+//! linear 0.50 s, natural neighbour 0.74 s, IDW (12 neighbours) 0.99 s per 250,000-node grid.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
@@ -60,5 +62,10 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench);
+criterion_group! {
+    name = benches;
+    // No plots: criterion's plotters backend needs system fonts, which a fresh machine lacks.
+    config = Criterion::default().without_plots();
+    targets = bench
+}
 criterion_main!(benches);
