@@ -2,4 +2,6 @@
 
 mod util;
 
+mod barrel;
 mod cli_contract;
+mod surface;
