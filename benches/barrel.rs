@@ -1,5 +1,5 @@
 //! Fitting 1,000 barrels (issue 7): noisy full loops of 60 points, a and b 0.2-3 m, random
-//! orientation, default parameters (Cauchy, 16 starts).
+//! orientation, default parameters (Huber, 16 starts).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use surfbreak::barrel::{BarrelFitParams, LonguetHigginsCubic, MU_LOOP, fit_barrel};

@@ -215,8 +215,11 @@ fn issue_7_overturning_jet_is_found_and_followed() {
     // air gap's outline, between the jet's inner arc (radius 0.08 about (0.8, 0.4)) and the
     // face; the tip is the most shoreward point.
     assert!((c.tip[0] - 0.9383).abs() < 2.0 * dp, "{:?}", c.tip);
-    assert!(c.points.len() > 20);
-    assert!(c.points.iter().all(|p| p[0] <= c.tip[0] + 1e-12));
+    assert!(c.points.len() > 20, "{:?} {:?}", c.tip, c.points);
+    // (all but the last point, which is the first one back at the tip's x)
+    let n = c.points.len();
+    assert!(c.points[..n - 1].iter().all(|p| p[0] <= c.tip[0] + 1e-12));
+    assert!(c.points[n - 1][0] >= c.tip[0] && c.points[n - 1][1] < c.tip[1]);
     let near_inner_arc = c
         .points
         .iter()

@@ -4,8 +4,8 @@
 //! [`LonguetHigginsCubic`]. Each point's residual is its signed orthogonal distance to the loop,
 //! `r_i = ±|P_i - C(mu_i)|` with `mu_i` the parameter of the nearest curve point in
 //! `[-mu_max, mu_max]` (dense sampling plus safeguarded Newton refinement), signed by the side of
-//! the curve's normal. The objective is `sum rho(r_i)` with a robust loss `rho` (Cauchy by
-//! default, or Huber), minimised by argmin's trust-region method with the Steihaug subproblem.
+//! the curve's normal. The objective is `sum rho(r_i)` with a robust loss `rho` (Huber by
+//! default, or Cauchy), minimised by argmin's trust-region method with the Steihaug subproblem.
 //! Its gradient is `sum w_i r_i J_i` and its Hessian is approximated by `sum w_i J_i J_i^T`
 //! (iteratively reweighted Gauss-Newton, `w_i = rho'(r_i)/r_i`), where the Jacobian row of the
 //! orthogonal distance is `J_i = -u_i . dC/dp` at fixed `mu_i` (the nearest point makes the
@@ -19,7 +19,7 @@
 //!
 //! Robust scale: a first pass from every start uses the Huber loss with its scale set to 5 %
 //! of the points' RMS radius; the final pass, from the best first-pass minima and from
-//! perturbations of the best (a and b by 15 %), uses the chosen loss with `1.345 sigma` (Huber)
+//! perturbations of the best (a by 5 and 10 %, b by 10 %, the axis by 3 degrees), uses the chosen loss with `1.345 sigma` (Huber)
 //! or `2.385 sigma` (Cauchy), `sigma = 1.4826 median |r_i|` of the first pass (the usual
 //! 95 %-efficiency constants), unless [`BarrelFitParams::loss_scale_m`] fixes the scale.
 //!
@@ -48,10 +48,10 @@ pub enum RobustLoss {
     /// Plain least squares (no protection against stray points).
     LeastSquares,
     /// Huber: quadratic within the scale, linear beyond (bounded influence).
+    #[default]
     Huber,
     /// Cauchy (Lorentzian): `c^2/2 ln(1 + (r/c)^2)`, redescending influence (gross outliers
     /// lose their pull almost entirely).
-    #[default]
     Cauchy,
 }
 
@@ -60,7 +60,7 @@ pub enum RobustLoss {
 #[serde(default, deny_unknown_fields)]
 pub struct BarrelFitParams {
     /// The robust loss of the final pass (the first pass is always Huber, or least squares
-    /// when that is asked for). Default: Cauchy.
+    /// when that is asked for). Default: Huber.
     pub loss: RobustLoss,
     /// Scale of the robust loss, m. Default `None`: set from the first pass's residuals
     /// (see the module docs).
@@ -80,7 +80,7 @@ pub struct BarrelFitParams {
 impl Default for BarrelFitParams {
     fn default() -> Self {
         Self {
-            loss: RobustLoss::Cauchy,
+            loss: RobustLoss::Huber,
             loss_scale_m: None,
             orientation_starts: 12,
             mu_max: MU_LOOP,
@@ -283,8 +283,8 @@ fn fit_impl(
     }
     results.sort_by(|x, y| x.0.total_cmp(&y.0));
 
-    // Pass 2: the chosen loss with the final scale, from the best three minima of pass 1 and
-    // from the best one with a and b changed by 15 % either way (the rounded end kept in
+    // Pass 2: the chosen loss with the final scale, from the best six minima of pass 1 and
+    // from the best one with a changed by 5 and 10 %, b by 10 % and the axis turned by 3 degrees (the rounded end kept in
     // place), which hops out of the shallow local minima that branch switching near the
     // crossing point creates.
     let sigma = {
@@ -300,11 +300,21 @@ fn fit_impl(
         },
     };
     *problem.cache.borrow_mut() = None;
-    let mut second_starts: Vec<Vector5<f64>> = results.iter().take(3).map(|r| r.1).collect();
+    let mut second_starts: Vec<Vector5<f64>> = results.iter().take(6).map(|r| r.1).collect();
     if initial.is_none() {
         let best = results[0].1;
-        for (fa, fb) in [(0.85, 1.0), (1.15, 1.0), (1.0, 0.85), (1.0, 1.15)] {
+        for (fa, fb, dphi) in [
+            (0.9, 1.0, 0.0),
+            (0.95, 1.0, 0.0),
+            (1.05, 1.0, 0.0),
+            (1.1, 1.0, 0.0),
+            (1.0, 0.9, 0.0),
+            (1.0, 1.1, 0.0),
+            (1.0, 1.0, 0.05),
+            (1.0, 1.0, -0.05),
+        ] {
             let mut q = best;
+            q[2] += dphi;
             let (s, c) = q[2].sin_cos();
             // Keep the rounded end (-a/3 along the axis) fixed while a changes.
             let shift = (fa - 1.0) * q[0] / 3.0;

@@ -19,8 +19,8 @@ pub struct FitBarrelArgs {
     /// Wave height at breaking, m (for l/H and w/H).
     #[arg(long = "wave-height")]
     pub wave_height: Option<f64>,
-    /// Robust loss for stray points: cauchy (default), huber or least-squares.
-    #[arg(long, default_value = "cauchy")]
+    /// Robust loss for stray points: huber (default), cauchy or least-squares.
+    #[arg(long, default_value = "huber")]
     pub loss: String,
     /// Print one JSON object on stdout.
     #[arg(long)]

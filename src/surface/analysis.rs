@@ -18,8 +18,9 @@
 //!   crest, walk shoreward from the crest to the **lip tip**, the vertex of largest x before the
 //!   line turns back by more than `min_lip_dp` spacings; the barrel is the stretch of the
 //!   line from the tip along the underside of the lip, round the back of the cavity and down
-//!   the wave face, up to the first vertex that is again at or beyond the tip's x (the point
-//!   of the face below the tip), or the end of the line.
+//!   the wave face, up to the first vertex that, after the line has gone back by more than
+//!   `min_lip_dp` spacings, is again at or beyond the tip's x (the point of the face below the
+//!   tip), or the end of the line.
 
 use serde::Serialize;
 
@@ -261,8 +262,11 @@ fn cavity(
     }
     let xtip = pts[itip][0];
     let mut end = pts.len() - 1;
+    let mut gone_back = false;
     for (i, p) in pts.iter().enumerate().skip(itip + 1) {
-        if p[0] >= xtip {
+        if xtip - p[0] >= min_lip {
+            gone_back = true;
+        } else if gone_back && p[0] >= xtip {
             end = i;
             break;
         }
