@@ -14,8 +14,8 @@
 //! Global minimum: the loop is not a convex problem (a start rotated by 180 degrees converges
 //! to a loop facing the wrong way), so the fit restarts from several axis directions (the
 //! points' principal axes both ways, plus `orientation_starts` evenly spaced directions), each
-//! with `a` and `b` from the points' extents along and across that direction, and keeps the
-//! lowest objective.
+//! with `a` and `b` from the points' extents along and across that direction (full, and
+//! trimmed to the 8th-92nd percentiles against stray points), and keeps the lowest objective.
 //!
 //! Robust scale: a first pass from every start uses the Huber loss with its scale set to 5 %
 //! of the points' RMS radius; the final pass, from the best first-pass minima and from
@@ -271,9 +271,16 @@ fn fit_impl(
             (c.x0_m - cx) / scale,
             (c.z0_m - cz) / scale,
         )],
+        // From each direction, once with the points' full extents and once with extents
+        // trimmed to the 8th-92nd percentiles (stray points inflate the full extents).
         None => dirs
             .into_iter()
-            .map(|phi| initial_guess(&pts, phi))
+            .flat_map(|phi| {
+                [
+                    initial_guess(&pts, phi, 0.0),
+                    initial_guess(&pts, phi, 0.08),
+                ]
+            })
             .collect(),
     };
     let mut results: Vec<(f64, Vector5<f64>)> = Vec::with_capacity(starts.len());
@@ -374,18 +381,18 @@ fn validate(points: &[[f64; 2]], params: &BarrelFitParams) -> Result<(), BarrelE
     Ok(())
 }
 
-/// a, b and the origin from the normalised points' extents along and across direction `phi`.
-fn initial_guess(pts: &[[f64; 2]], phi: f64) -> Vector5<f64> {
+/// a, b and the origin from the normalised points' extents along and across direction `phi`,
+/// with the fraction `trim` of the points cut from each end of both extents.
+fn initial_guess(pts: &[[f64; 2]], phi: f64, trim: f64) -> Vector5<f64> {
     let (s, c) = phi.sin_cos();
-    let (mut umin, mut umax, mut vmin, mut vmax) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
-    for p in pts {
-        let u = p[0] * c + p[1] * s;
-        let v = -p[0] * s + p[1] * c;
-        umin = umin.min(u);
-        umax = umax.max(u);
-        vmin = vmin.min(v);
-        vmax = vmax.max(v);
-    }
+    let mut us: Vec<f64> = pts.iter().map(|p| p[0] * c + p[1] * s).collect();
+    let mut vs: Vec<f64> = pts.iter().map(|p| -p[0] * s + p[1] * c).collect();
+    us.sort_by(f64::total_cmp);
+    vs.sort_by(f64::total_cmp);
+    let n = pts.len();
+    let k = ((trim * n as f64).floor() as usize).min((n - 1) / 2);
+    let (umin, umax) = (us[k], us[n - 1 - k]);
+    let (vmin, vmax) = (vs[k], vs[n - 1 - k]);
     let a = ((umax - umin) / LENGTH_OVER_A).max(1e-3);
     let b = ((vmax - vmin) / WIDTH_OVER_B).max(1e-3);
     let u0 = umin + a / 3.0;

@@ -399,7 +399,7 @@ fn split_free(
 /// `(bin centre x, particle z)`, m, for the bins that hold particles. It cannot see an
 /// overturned lip (one value per bin).
 pub fn bin_surface(fluid: &[[f64; 2]], bin_m: f64) -> Vec<[f64; 2]> {
-    if fluid.is_empty() || !(bin_m > 0.0) {
+    if fluid.is_empty() || bin_m.is_nan() || bin_m <= 0.0 {
         return Vec::new();
     }
     let xmin = fluid.iter().map(|p| p[0]).fold(f64::INFINITY, f64::min);
