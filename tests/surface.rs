@@ -61,6 +61,7 @@ fn worst_error(surface: &surfbreak::surface::FreeSurface, region: &MultiPolygon<
         .flat_map(|p| std::iter::once(p.exterior()).chain(p.interiors()))
         .collect();
     let mut worst: f64 = 0.0;
+    let mut at = [0.0, 0.0];
     let mut n = 0;
     for l in &surface.lines {
         for p in &l.points {
@@ -69,11 +70,15 @@ fn worst_error(surface: &surfbreak::surface::FreeSurface, region: &MultiPolygon<
                 .iter()
                 .map(|r| Euclidean.distance(&q, *r))
                 .fold(f64::INFINITY, f64::min);
-            worst = worst.max(d);
+            if d > worst {
+                worst = d;
+                at = *p;
+            }
             n += 1;
         }
     }
     assert!(n > 0, "no free-surface vertices");
+    eprintln!("worst vertex at {at:?}");
     worst / surface.dp_m
 }
 
@@ -121,17 +126,36 @@ fn issue_7_still_tank_surface_is_flat_and_not_overturned() {
 fn issue_7_sinusoid_is_followed_within_half_a_spacing() {
     let dp = 0.02;
     let (l, d, amp, wl) = (2.0, 0.3, 0.05, 1.0);
-    let eta = move |x: f64| d + amp * (std::f64::consts::TAU * x / wl).sin();
+    // Crests at x = 0.75 and 1.75 m, so a trough (x = 0.25 or 1.25 m) lies seaward of each.
+    let eta = move |x: f64| d + amp * (std::f64::consts::TAU * (x - 0.75) / wl).cos();
     let region = MultiPolygon(vec![graph_region(eta, l)]);
-    let fluid = lattice_inside(&region, l, 0.5, dp);
+    // Columns of particles every dp whose top particle is dp/2 below the surface (so the
+    // particles stand for exactly the water under eta; a lattice cut by eta would itself be
+    // up to dp/2 off at a flat crest).
+    let mut fluid = Vec::new();
+    for i in 0..(l / dp).round() as usize {
+        let x = (i as f64 + 0.5) * dp;
+        let mut z = eta(x) - 0.5 * dp;
+        while z > 0.0 {
+            fluid.push([x, z]);
+            z -= dp;
+        }
+    }
     let boundary = tank_boundary(l, 0.5, dp);
     let s = extract_surface(&fluid, &boundary, dp, &params()).unwrap();
     let e = worst_error(&s, &region);
     eprintln!("sinusoid: worst error {e:.3} dp");
+    // The same surface sampled on a lattice (a particle wherever a cell centre is under eta)
+    // is itself up to dp/2 off; the extraction must stay within dp/2 of eta there too.
+    let lattice = lattice_inside(&region, l, 0.5, dp);
+    let s2 = extract_surface(&lattice, &boundary, dp, &params()).unwrap();
+    let e2 = worst_error(&s2, &region);
+    eprintln!("sinusoid on a lattice: worst error {e2:.3} dp");
+    assert!(e2 <= 0.5 + 1e-9, "{e2} dp");
     assert!(e <= 0.5, "{e} dp");
     let m = measure(&s, &params()).unwrap();
     assert!(m.overturning.is_none());
-    // Crest at x = 0.25 or 1.25 with z = d + amp; wave height 2 amp (within the error bound).
+    // Crest z = d + amp, wave height 2 amp (within the error bound).
     assert!((m.crest[1] - (d + amp)).abs() < 0.5 * dp, "{:?}", m.crest);
     assert!(
         (m.wave_height_m - 2.0 * amp).abs() < dp,
