@@ -122,26 +122,28 @@ pub fn nearest_mu_local(
     mu_max: f64,
     samples: usize,
 ) -> (f64, f64) {
-    let n = samples.max(3);
+    let n = samples.clamp(3, MAX_SAMPLES);
     let d2 = |mu: f64| {
         let ex = a * fx(mu) - qx;
         let ey = b * fy(mu) - qy;
         ex * ex + ey * ey
     };
     let step = 2.0 * mu_max / (n - 1) as f64;
-    let mut best = 0;
-    let mut best_d = f64::INFINITY;
+    let mut ds = [0.0f64; MAX_SAMPLES];
+    for (i, d) in ds.iter_mut().enumerate().take(n) {
+        *d = d2(-mu_max + step * i as f64);
+    }
+    // The sampled local minima; refine the best three (two minima of nearly equal depth can
+    // be ordered wrongly by the samples).
+    let mut cand = [(f64::INFINITY, 0usize); 3];
     for i in 0..n {
-        let d = d2(-mu_max + step * i as f64);
-        if d < best_d {
-            best_d = d;
-            best = i;
+        let left = if i > 0 { ds[i - 1] } else { f64::INFINITY };
+        let right = if i + 1 < n { ds[i + 1] } else { f64::INFINITY };
+        if ds[i] <= left && ds[i] <= right && ds[i] < cand[2].0 {
+            cand[2] = (ds[i], i);
+            cand.sort_by(|x, y| x.0.total_cmp(&y.0));
         }
     }
-    let lo = -mu_max + step * best.saturating_sub(1) as f64;
-    let hi = (-mu_max + step * (best + 1) as f64).min(mu_max);
-    let mu_best = -mu_max + step * best as f64;
-    // h(mu) = (1/2) dD/dmu and its derivative; Newton on h, kept inside [lo, hi].
     let h = |mu: f64| {
         let ex = a * fx(mu) - qx;
         let ey = b * fy(mu) - qy;
@@ -151,28 +153,38 @@ pub fn nearest_mu_local(
         let hp = xp * xp + yp * yp + ex * a * 6.0 + ey * b * (-6.0 * mu);
         (hv, hp)
     };
-    let mut mu = mu_best;
-    for _ in 0..30 {
-        let (hv, hp) = h(mu);
-        let next = if hp > 0.0 {
-            mu - hv / hp
-        } else {
-            mu - hv.signum() * 0.25 * step
+    let mut best = (f64::NAN, f64::INFINITY);
+    for &(dbest, k) in cand.iter().filter(|c| c.0.is_finite()) {
+        // h(mu) = (1/2) dD/dmu; Newton on h, kept inside the bracket of neighbouring samples.
+        let lo = -mu_max + step * k.saturating_sub(1) as f64;
+        let hi = (-mu_max + step * (k + 1) as f64).min(mu_max);
+        let mu_k = -mu_max + step * k as f64;
+        let mut mu = mu_k;
+        for _ in 0..30 {
+            let (hv, hp) = h(mu);
+            let next = if hp > 0.0 {
+                mu - hv / hp
+            } else {
+                mu - hv.signum() * 0.25 * step
+            }
+            .clamp(lo, hi);
+            let done = (next - mu).abs() <= 1e-13 * (1.0 + mu.abs());
+            mu = next;
+            if done {
+                break;
+            }
         }
-        .clamp(lo, hi);
-        let done = (next - mu).abs() <= 1e-13 * (1.0 + mu.abs());
-        mu = next;
-        if done {
-            break;
+        let d = d2(mu);
+        let (m, d) = if d <= dbest { (mu, d) } else { (mu_k, dbest) };
+        if d < best.1 {
+            best = (m, d);
         }
     }
-    let d = d2(mu);
-    if d <= best_d {
-        (mu, d)
-    } else {
-        (mu_best, best_d)
-    }
+    best
 }
+
+/// Most samples [`nearest_mu_local`] takes.
+pub const MAX_SAMPLES: usize = 256;
 
 #[cfg(test)]
 mod tests {

@@ -71,7 +71,7 @@ pub struct BarrelFitParams {
     /// Largest `|mu|` of the curve that points may lie on. Default `sqrt 2` (the loop only).
     pub mu_max: f64,
     /// Samples in `mu` used to find each point's nearest curve point before Newton
-    /// refinement. Default 48.
+    /// refinement (at most 256). Default 48.
     pub nearest_samples: usize,
     /// Iteration limit of each trust-region run. Default 100.
     pub max_iters: u64,
