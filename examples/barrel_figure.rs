@@ -218,7 +218,7 @@ fn main() {
     text(
         &mut svg,
         (20.0, 413.0),
-        "Mead & Black (2001), BRIEF eq. 28: l/w = 0.065 G + 0.821 (slope 1:G)",
+        "Mead &amp; Black (2001), BRIEF eq. 28: l/w = 0.065 G + 0.821 (slope 1:G)",
         "start",
     );
     let _ = writeln!(svg, "</svg>");
