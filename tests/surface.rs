@@ -441,6 +441,35 @@ fn issue_7_surface_command_without_breaking_and_bad_runs() {
     let j = util::json(&o);
     assert_eq!(j["broke"], serde_json::json!(false));
     assert!(j["barrel"].is_null() && j["break_t_s"].is_null());
+    // The study's bin method: one value per bin, so never an overturning; crest at the
+    // highest particle (z = 0.29 m, the top lattice row).
+    let out = dir.join("bins");
+    let o = util::run(&[
+        "surface",
+        "--run",
+        dir.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--method",
+        "bins",
+        "--json",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", util::stderr(&o));
+    assert_eq!(util::json(&o)["broke"], serde_json::json!(false));
+    let track = std::fs::read_to_string(out.join("crest_track.csv")).unwrap();
+    let row: Vec<&str> = track.lines().nth(1).unwrap().split(',').collect();
+    assert!(
+        (row[3].parse::<f64>().unwrap() - 0.29).abs() < 1e-9,
+        "{track}"
+    );
+    let o = util::run(&[
+        "surface",
+        "--run",
+        dir.to_str().unwrap(),
+        "--method",
+        "nope",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
     // A directory without frames, and a broken frame: exit 2 with the path named.
     let empty = util::temp_dir("surface-empty");
     let o = util::run(&["surface", "--run", empty.to_str().unwrap(), "--json"]);
