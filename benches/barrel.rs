@@ -1,4 +1,4 @@
-//! Fitting 1,000 barrels (issue 7): noisy full loops of 60 points, a and b 0.2-3 m, random
+//! Fitting 1,000 barrels (issue 7; run with `-- --noplot`: criterion's plots need fonts this image lacks): noisy full loops of 60 points, a and b 0.2-3 m, random
 //! orientation, default parameters (Huber, 16 starts).
 
 use criterion::{Criterion, criterion_group, criterion_main};
