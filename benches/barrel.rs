@@ -1,5 +1,7 @@
-//! Fitting 1,000 barrels (issue 7; run with `-- --noplot`: criterion's plots need fonts this image lacks): noisy full loops of 60 points, a and b 0.2-3 m, random
-//! orientation, default parameters (Huber, 16 starts).
+//! Fitting 1,000 barrels (issue 7): noisy full loops of 60 points, a and b 0.2-3 m, random
+//! orientation, default parameters (Huber; 32 first-pass and 14 second-pass trust-region runs
+//! per fit). Run with `cargo bench --bench barrel -- --noplot` (criterion's plots need fonts
+//! this image lacks); a full run takes about 10 minutes.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use surfbreak::barrel::{BarrelFitParams, LonguetHigginsCubic, MU_LOOP, fit_barrel};
