@@ -2,7 +2,9 @@
 
 mod util;
 
+mod barrel;
 mod bathymetry_grid;
 mod bathymetry_io;
 mod cli_contract;
 mod refraction;
+mod surface;
