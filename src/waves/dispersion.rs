@@ -1,6 +1,7 @@
 //! Linear dispersion (BRIEF eq. 1, 2): `omega^2 = g k tanh(k h)`, phase and group velocity.
 
 use super::WavesError;
+use super::error::check_positive;
 use crate::GRAVITY_M_S2;
 
 /// A linear (Airy) wave at one depth.
@@ -86,17 +87,6 @@ pub fn linear_wave(period_s: f64, depth_m: f64) -> Result<LinearWave, WavesError
 /// Deep-water wavelength L0 = g T^2 / (2 pi), m.
 pub fn deep_water_wavelength(period_s: f64) -> f64 {
     GRAVITY_M_S2 * period_s * period_s / (2.0 * std::f64::consts::PI)
-}
-
-fn check_positive(field: &str, v: f64) -> Result<(), WavesError> {
-    if v.is_finite() && v > 0.0 {
-        Ok(())
-    } else {
-        Err(WavesError::InvalidInput {
-            field: field.into(),
-            message: format!("must be a finite number > 0, got {v}"),
-        })
-    }
 }
 
 #[cfg(test)]
