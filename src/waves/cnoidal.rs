@@ -579,7 +579,7 @@ impl CnoidalWave {
         let s_top = 700.0;
         let st = state(theory, current, rel, depth_m, s_top);
         let mut f_hi = tq(&st) - goal;
-        if !(f_hi > 0.0) {
+        if f_hi.is_nan() || f_hi <= 0.0 {
             return Err(no_solution(format!(
                 "the {} is longer than a cnoidal wave of m1 = 1e-304 allows",
                 match target {

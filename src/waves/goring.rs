@@ -9,7 +9,7 @@
 //!   0.999), `t0 = (3.8/k + H/(k h))/c`. X(t) is solved per time by Newton's method on a
 //!   monotone function (unique root).
 //! * Any permanent wave (cnoidal, stream function): [`paddle_trajectory`] integrates the same ODE
-//!   with classical RK4 from X(0) = 0, for any [`WaveKinematics`]. For a periodic wave whose
+//!   with classical RK4 from a given X(0), for any [`WaveKinematics`]. For a periodic wave whose
 //!   elevation has zero mean this gives an oscillation without drift. The first crest made this
 //!   way is not cnoidal; only interior crests are (BRIEF section 6).
 
@@ -120,10 +120,11 @@ pub struct PaddleTrajectory {
 }
 
 /// Goring's paddle for any permanent wave: integrate `dX/dt = c eta(X,t)/(h + eta(X,t))` by RK4
-/// from X(0) = 0 over `duration_s` with `steps` equal steps. Use a step well below the period
+/// from X(0) = `x0_m` over `duration_s` with `steps` equal steps. Use a step well below the period
 /// (for example T/200: RK4's error then is far below a millimetre for tank waves).
 pub fn paddle_trajectory<W: WaveKinematics + ?Sized>(
     wave: &W,
+    x0_m: f64,
     duration_s: f64,
     steps: usize,
 ) -> Result<PaddleTrajectory, WavesError> {
@@ -137,11 +138,17 @@ pub fn paddle_trajectory<W: WaveKinematics + ?Sized>(
     let dt = duration_s / steps as f64;
     let f = |t: f64, x: f64| wave.depth_averaged_velocity(x, t);
     let mut samples = Vec::with_capacity(steps + 1);
-    let (mut t, mut x) = (0.0f64, 0.0f64);
+    if !x0_m.is_finite() {
+        return Err(WavesError::InvalidInput {
+            field: "x0_m".into(),
+            message: format!("start position must be finite, got {x0_m}"),
+        });
+    }
+    let (mut t, mut x) = (0.0f64, x0_m);
     samples.push(PaddleSample {
         t_s: 0.0,
-        x_m: 0.0,
-        u_m_s: f(0.0, 0.0),
+        x_m: x0_m,
+        u_m_s: f(0.0, x0_m),
     });
     for i in 0..steps {
         let k1 = f(t, x);
