@@ -1167,3 +1167,103 @@ fn cli_waves_bad_input_exits_2_naming_the_option() {
         assert!(o.stdout.is_empty());
     }
 }
+
+#[test]
+fn cnoidal_kinematics_agree_with_the_stream_function_at_whangamata() {
+    // Independent cross-check of two theories on the same wave (H 2.1 m, T 13.3 s, d 8.5 m, zero
+    // Eulerian current): Fenton's 5th-order cnoidal surface against the fully nonlinear solution,
+    // and its (second-order) velocities and Bernoulli pressure against the exact ones.
+    let s = sf(
+        2.1,
+        8.5,
+        WaveLength::Period(13.3),
+        MeanCurrent::Eulerian(0.0),
+        None,
+    );
+    let c = CnoidalWave::new(
+        2.1,
+        13.3,
+        8.5,
+        CnoidalTheory::Fenton {
+            order: 5,
+            aitken: false,
+        },
+        MeanCurrent::Eulerian(0.0),
+    )
+    .unwrap();
+    let f = CnoidalWave::new(
+        2.1,
+        13.3,
+        8.5,
+        CnoidalTheory::FirstOrder,
+        MeanCurrent::Eulerian(0.0),
+    )
+    .unwrap();
+    let (mut de, mut du, mut dw, mut dp, mut du1) = (0.0f64, 0.0f64, 0.0f64, 0.0f64, 0.0f64);
+    let sgd = (GRAVITY_M_S2 * 8.5).sqrt();
+    for i in 0..40 {
+        let xl = i as f64 / 40.0;
+        de = de.max((c.eta(xl * c.wavelength_m, 0.0) - s.eta(xl * s.wavelength_m, 0.0)).abs());
+        for zf in [0.0, 0.5, 0.95] {
+            let zc = -8.5 + zf * (8.5 + c.eta(xl * c.wavelength_m, 0.0));
+            let zs = -8.5 + zf * (8.5 + s.eta(xl * s.wavelength_m, 0.0));
+            let (uc, wc) = c.velocity(xl * c.wavelength_m, zc, 0.0);
+            let (us, ws) = s.velocity(xl * s.wavelength_m, zs, 0.0);
+            let (u1, _) = f.velocity(xl * f.wavelength_m, zc, 0.0);
+            du = du.max((uc - us).abs());
+            dw = dw.max((wc - ws).abs());
+            du1 = du1.max((u1 - us).abs());
+            let pc = c.pressure_over_density(xl * c.wavelength_m, zc, 0.0);
+            let ps = s.pressure_over_density(xl * s.wavelength_m, zs, 0.0);
+            dp = dp.max((pc - ps).abs() / (GRAVITY_M_S2 * 8.5));
+        }
+    }
+    eprintln!(
+        "Whangamata, Fenton 5 vs Fourier: max |d eta| {de:.4} m, |du| {du:.4} m/s, |dw| {dw:.4} m/s, \
+         |dp|/(rho g d) {dp:.4}; first-order |du| {du1:.4} m/s (sqrt(gd) = {sgd:.3})"
+    );
+    // Measured: 0.0003 m, 0.040 m/s, 0.024 m/s, 0.0047, and 0.33 m/s for first order; the
+    // bounds leave a factor of about 2 to 3 and still separate the orders.
+    assert!(de < 0.001, "eta {de}");
+    assert!(du < 0.01 * sgd, "u {du}");
+    assert!(dw < 0.005 * sgd, "w {dw}");
+    assert!(dp < 0.01, "p {dp}");
+    assert!(du1 < 0.05 * sgd, "first-order u {du1}");
+}
+
+#[test]
+fn stream_function_long_waves_stay_on_the_primary_branch_and_match_fenton_cnoidal() {
+    // Regression: T sqrt(g/d) = 40, H/d = 0.3 once converged to a spurious solution with only
+    // B_3, B_6, ... non-zero (a wave of length L/3). For such long waves Fenton's 5th-order
+    // cnoidal theory (+ Aitken, zero Eulerian current) is accurate, so the two independent
+    // methods must agree: measured 1e-5 relative in c at T sqrt(g/d) = 40.
+    for (tnd, tol) in [(40.0, 1e-4), (80.0, 1e-3)] {
+        let t = tnd / GRAVITY_M_S2.sqrt();
+        let s = sf(
+            0.3,
+            1.0,
+            WaveLength::Period(t),
+            MeanCurrent::Eulerian(0.0),
+            None,
+        );
+        let c = CnoidalWave::new(
+            0.3,
+            t,
+            1.0,
+            CnoidalTheory::Fenton {
+                order: 5,
+                aitken: true,
+            },
+            MeanCurrent::Eulerian(0.0),
+        )
+        .unwrap();
+        assert!(s.b[0].abs() > s.b[1].abs(), "B = {:?}", &s.b[..3]);
+        assert!(
+            rel(s.celerity_m_s, c.celerity_m_s) < tol,
+            "T sqrt(g/d) {tnd}: c {} vs cnoidal {}",
+            s.celerity_m_s,
+            c.celerity_m_s
+        );
+        assert!(rel(s.wavelength_m, c.wavelength_m) < tol);
+    }
+}

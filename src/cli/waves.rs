@@ -77,8 +77,15 @@ pub struct StreamfunctionArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub height: f64,
     /// Wave period, s.
-    #[arg(long, allow_hyphen_values = true)]
-    pub period: f64,
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        required_unless_present = "wavelength"
+    )]
+    pub period: Option<f64>,
+    /// Wavelength, m (instead of --period; the study's tank trains are given this way).
+    #[arg(long, allow_hyphen_values = true, conflicts_with = "period")]
+    pub wavelength: Option<f64>,
     /// Still-water depth, m.
     #[arg(long, allow_hyphen_values = true)]
     pub depth: f64,
@@ -245,7 +252,17 @@ fn cnoidal(a: CnoidalArgs) -> Result<(), CliError> {
 
 fn streamfunction(a: StreamfunctionArgs) -> Result<(), CliError> {
     relative_height(a.height, a.depth)?;
-    positive("--period", a.period)?;
+    let length = match (a.period, a.wavelength) {
+        (Some(t), _) => {
+            positive("--period", t)?;
+            WaveLength::Period(t)
+        }
+        (None, Some(l)) => {
+            positive("--wavelength", l)?;
+            WaveLength::Wavelength(l)
+        }
+        (None, None) => return Err(CliError::input("--period or --wavelength is required")),
+    };
     let cur = current(&a.current)?;
     if let Some(n) = a.modes
         && !(2..=256).contains(&n)
@@ -258,13 +275,7 @@ fn streamfunction(a: StreamfunctionArgs) -> Result<(), CliError> {
         modes: a.modes,
         ..StreamFunctionParams::default()
     };
-    let w = StreamFunctionWave::solve(
-        a.height,
-        a.depth,
-        WaveLength::Period(a.period),
-        cur,
-        &params,
-    )?;
+    let w = StreamFunctionWave::solve(a.height, a.depth, length, cur, &params)?;
     report_warnings(&w.warnings);
     if a.json {
         print_json(&json!({
@@ -272,6 +283,7 @@ fn streamfunction(a: StreamfunctionArgs) -> Result<(), CliError> {
             "celerity_m_s": w.celerity_m_s,
             "crest_m": w.crest_m,
             "trough_m": w.trough_m,
+            "period_s": w.period_s,
             "k_per_m": w.k_per_m,
             "eulerian_current_m_s": w.eulerian_current_m_s,
             "mass_transport_m_s": w.mass_transport_m_s,

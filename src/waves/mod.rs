@@ -44,6 +44,14 @@ pub enum WaveWarning {
         /// The limit H/h used.
         limit: f64,
     },
+    /// H/h is within 5 % of the highest periodic wave (Fenton's (1990) H_max(L/h)): the solution
+    /// exists but is sensitive, and needs many Fourier modes.
+    NearBreakingLimit {
+        /// H/h of the wave.
+        relative_height: f64,
+        /// The limit H/h.
+        limit: f64,
+    },
     /// The Ursell number is small: Stokes (or stream-function) theory applies, not cnoidal.
     UrsellTooSmall {
         /// Ursell number H L^2 / h^3.
@@ -72,6 +80,13 @@ impl std::fmt::Display for WaveWarning {
             } => write!(
                 f,
                 "H/h = {relative_height:.4} is above the breaking limit {limit:.4} of the theory"
+            ),
+            WaveWarning::NearBreakingLimit {
+                relative_height,
+                limit,
+            } => write!(
+                f,
+                "H/h = {relative_height:.4} is within 5 % of the highest wave H_max/h = {limit:.4}"
             ),
             WaveWarning::UrsellTooSmall { ursell, threshold } => write!(
                 f,

@@ -56,7 +56,8 @@ pub enum WaveLength {
 #[derive(Debug, Clone, PartialEq)]
 pub struct StreamFunctionParams {
     /// Number of Fourier modes N. Default `None`: chosen from the (linear) L/d and H/H_max,
-    /// from 12 (short, low waves) to 64.
+    /// from 12 (short, low waves) to 48 (above about 50 modes the collocation system becomes
+    /// ill-conditioned in double precision).
     pub modes: Option<usize>,
     /// Number of height steps. Default `None`: ceil(H/H_max / 0.15), at least 1.
     pub height_steps: Option<usize>,
@@ -336,19 +337,25 @@ impl StreamFunctionWave {
         // The linear L underestimates the nonlinear one (by up to ~20 % near breaking in deep
         // water), so refuse a priori only well above the limit; the final check uses the
         // computed L.
-        if rel >= hmax * 1.2 {
+        let exact_l = matches!(length, WaveLength::Wavelength(_));
+        if rel >= hmax * if exact_l { 1.0 } else { 1.2 } {
             return Err(WavesError::NoSolution {
                 theory: "stream-function".into(),
                 message: format!(
                     "H/d = {rel:.4} exceeds the highest wave H_max/d = {hmax:.4} for L/d = {l_over_d:.3} \
-                     (Fenton 1990; linear L): the wave would break"
+                     (Fenton 1990{}): the wave would break",
+                    if exact_l {
+                        ""
+                    } else {
+                        "; L/d from linear theory"
+                    }
                 ),
             });
         }
         let frac = rel / hmax;
         let n = params.modes.unwrap_or_else(|| {
             let base = 8.0 + 1.2 * l_over_d + 16.0 * frac.powi(4);
-            (base.ceil() as usize).clamp(12, 64)
+            (base.ceil() as usize).clamp(12, 48)
         });
         if !(2..=256).contains(&n) {
             return Err(WavesError::InvalidInput {
@@ -397,17 +404,36 @@ impl StreamFunctionWave {
             z[ETA0 + n + 1] = 0.5 * kh / kd.tanh().sqrt();
             z
         };
+        // Height schedule: the first height is in the linear regime (Ursell number
+        // H L^2/d^3 <= 2, since the linear first guess is poor for long waves and Newton can
+        // otherwise land on a spurious branch with L/3 or L/2 periodicity), heights then double up
+        // to the uniform step H/steps, then go up uniformly to H.
+        let target = rel;
+        let uniform = target / steps as f64;
+        let ursell_per_rel = l_over_d * l_over_d;
+        let mut schedule = Vec::new();
+        let mut h = uniform.min(2.0 / ursell_per_rel);
+        while h < uniform * 0.999 {
+            schedule.push(h);
+            h *= 2.0;
+        }
+        for k in 1..=steps {
+            schedule.push(if k == steps {
+                target
+            } else {
+                uniform * k as f64
+            });
+        }
         let mut total_iter = 0;
         let mut prev: Option<(f64, DVector<f64>)> = None;
         let mut cur: Option<(f64, DVector<f64>)> = None;
-        let target = rel;
-        let mut h_next = target / steps as f64;
-        let mut step_no = 0;
         let mut jac = DMatrix::zeros(nu, nu);
-        let mut increment = target / steps as f64;
+        let mut idx = 0;
+        let mut step_no = 0;
         let mut halvings = 0;
-        loop {
+        while idx < schedule.len() {
             step_no += 1;
+            let h_next = schedule[idx];
             prob.relative_height = h_next;
             let guess = match (&prev, &cur) {
                 (Some((h0, z0)), Some((h1, z1))) => {
@@ -430,38 +456,59 @@ impl StreamFunctionWave {
                 }
                 _ => linear_guess(h_next),
             };
-            match newton(&prob, guess, params, &mut jac) {
+            let outcome = match newton(&prob, guess, params, &mut jac) {
+                Ok((z, it)) => {
+                    // A solution whose first harmonic has vanished is a spurious branch
+                    // (a wave of length L/2, L/3, ... fitted into L): reject it.
+                    let b1 = z[prob.b_index(1)].abs();
+                    let bmax = (1..=n).fold(0.0f64, |a, i| a.max(z[prob.b_index(i)].abs()));
+                    if b1 >= 0.2 * bmax {
+                        Ok((z, it))
+                    } else {
+                        Err((it, 0.0, 0.0))
+                    }
+                }
+                Err(e) => Err(e),
+            };
+            match outcome {
                 Ok((z, it)) => {
                     total_iter += it;
                     prev = cur.take();
                     cur = Some((h_next, z));
-                    if (h_next - target).abs() <= 1e-15 * target {
-                        break;
-                    }
-                    h_next = (h_next + increment).min(target);
+                    idx += 1;
                 }
                 Err((it, corr, res)) => {
                     total_iter += it;
                     halvings += 1;
-                    if halvings > 8 {
+                    if halvings > 12 {
+                        if let Some((_, z)) = &cur {
+                            let hm = fenton_max_relative_height(2.0 * std::f64::consts::PI / z[KD]);
+                            if rel > 0.97 * hm {
+                                return Err(WavesError::NoSolution {
+                                    theory: "stream-function".into(),
+                                    message: format!(
+                                        "H/d = {rel:.4} is at or above the highest wave H_max/d = {hm:.4} \
+                                         (Fenton 1990, at the last converged L); the solution could \
+                                         only be continued to H/d = {:.4}",
+                                        z[KH] / z[KD]
+                                    ),
+                                });
+                            }
+                        }
                         return Err(WavesError::NotConverged {
                             solver: "stream-function Newton".into(),
                             message: format!(
                                 "H/d = {rel:.4}, N = {n}, stuck at H/d = {h_next:.4} after {halvings} step halvings"
                             ),
                             height_step: step_no,
-                            height_steps: steps,
+                            height_steps: schedule.len(),
                             iterations: it,
                             last_correction: corr,
                             residual: res,
                         });
                     }
-                    increment *= 0.5;
                     let base = cur.as_ref().map(|c| c.0).unwrap_or(0.0);
-                    h_next = base + increment;
-                    if cur.is_none() {
-                        prev = None;
-                    }
+                    schedule.insert(idx, 0.5 * (base + h_next));
                 }
             }
         }
@@ -519,7 +566,7 @@ impl StreamFunctionWave {
         let _ = (frac, hmax);
         let hmax_final = fenton_max_relative_height(2.0 * std::f64::consts::PI / z[KD]);
         if height_m / d > 0.95 * hmax_final {
-            warnings.push(WaveWarning::AboveBreakingLimit {
+            warnings.push(WaveWarning::NearBreakingLimit {
                 relative_height: height_m / d,
                 limit: hmax_final,
             });
@@ -607,11 +654,17 @@ fn newton(
     jac: &mut DMatrix<f64>,
 ) -> Result<(DVector<f64>, usize), (usize, f64, f64)> {
     let mut last = f64::INFINITY;
+    // Residuals are O(1) dimensionless quantities (heights k eta ~ kd): at 1e-13 (1 + kd) the
+    // equations hold to round-off, whatever the conditioning of the Jacobian at large N.
+    let res_tol = 1e-13 * (1.0 + z[KD]);
     for it in 1..=params.max_iterations {
         let f = prob.evaluate(&z, Some(jac));
         let res = f.amax();
         if !res.is_finite() {
             return Err((it, last, res));
+        }
+        if it > 1 && res <= res_tol {
+            return Ok((z, it - 1));
         }
         let lu = jac.clone().lu();
         let dz = match lu.solve(&(-&f)) {
