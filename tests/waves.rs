@@ -1267,3 +1267,65 @@ fn stream_function_long_waves_stay_on_the_primary_branch_and_match_fenton_cnoida
         assert!(rel(s.wavelength_m, c.wavelength_m) < tol);
     }
 }
+
+#[test]
+#[ignore]
+fn stream_function_sweep_converges_everywhere() {
+    // Slow sweep (`cargo test --release -- --ignored`): L/d from 0.5 to 60, H from 5 % to 95 % of
+    // Fenton's H_max, both current conditions; every case must converge on the primary branch
+    // with a surface-pressure residual that the solver reports and flags honestly.
+    let mut worst: f64 = 0.0;
+    let mut slowest = (0.0f64, 0.0, 0.0);
+    for l_d in [0.5, 1.0, 2.0, 4.0, 7.0, 10.0, 15.0, 20.0, 30.0, 45.0, 60.0] {
+        for frac in [0.05, 0.3, 0.6, 0.8, 0.9, 0.95] {
+            for cur in [MeanCurrent::Eulerian(0.0), MeanCurrent::MassTransport(0.0)] {
+                let hmax = fenton_max_relative_height(l_d);
+                let t0 = std::time::Instant::now();
+                let w = StreamFunctionWave::solve(
+                    frac * hmax,
+                    1.0,
+                    WaveLength::Wavelength(l_d),
+                    cur,
+                    &StreamFunctionParams::default(),
+                )
+                .unwrap_or_else(|e| panic!("L/d {l_d}, H/Hmax {frac}, {cur:?}: {e}"));
+                let dt = t0.elapsed().as_secs_f64();
+                if dt > slowest.0 {
+                    slowest = (dt, l_d, frac);
+                }
+                assert!(
+                    w.b[0].abs() >= w.b[1].abs() || frac > 0.9,
+                    "L/d {l_d} {frac}: {:?}",
+                    &w.b[..3]
+                );
+                let mut p_max: f64 = 0.0;
+                for i in 0..64 {
+                    let x = l_d * (i as f64 + 0.5) / 64.0;
+                    let eta = w.eta(x, 0.0);
+                    p_max = p_max.max((w.pressure_over_density(x, eta, 0.0) / GRAVITY_M_S2).abs());
+                }
+                worst = worst.max(p_max);
+                // The solver's own estimate (midpoints) tracks this check within a factor 3.
+                assert!(
+                    p_max <= 3.0 * w.surface_residual + 1e-12,
+                    "{p_max} vs {}",
+                    w.surface_residual
+                );
+                assert_eq!(
+                    w.surface_residual > 1e-4,
+                    w.warnings
+                        .iter()
+                        .any(|x| matches!(x, WaveWarning::SurfaceResidual { .. }))
+                );
+                eprintln!(
+                    "L/d {l_d:5} H/Hmax {frac:4} N {:2} steps {:2} it {:3} |p|max {p_max:.1e} {:.3} s {:?}",
+                    w.modes, w.height_steps, w.iterations, dt, w.warnings
+                );
+            }
+        }
+    }
+    // Up to 1.5e-2 rho g d for L/d = 60 at 95 % of H_max with the automatic N = 48 (flagged by
+    // the SurfaceResidual warning); below 1e-4 for H <= 0.9 H_max and L/d <= 7.
+    eprintln!("worst surface pressure {worst:e}; slowest {slowest:?}");
+    assert!(worst < 0.03);
+}

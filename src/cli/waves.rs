@@ -290,6 +290,7 @@ fn streamfunction(a: StreamfunctionArgs) -> Result<(), CliError> {
             "volume_flux_m2_s": w.volume_flux_m2_s,
             "bernoulli_m2_s2": w.bernoulli_m2_s2,
             "modes": w.modes,
+            "surface_residual": w.surface_residual,
             "height_steps": w.height_steps,
             "iterations": w.iterations,
             "current": a.current,

@@ -64,6 +64,12 @@ pub enum WaveWarning {
         /// Relative depth k h.
         kh: f64,
     },
+    /// The surface pressure between the collocation nodes is not small (Fourier truncation
+    /// error of a stream-function solution): more modes are needed for full accuracy.
+    SurfaceResidual {
+        /// max |p| / (rho g d) on the surface at the midpoints between nodes.
+        pressure_over_rho_g_d: f64,
+    },
     /// The Fourier series did not decay enough: more modes are needed.
     FourierTail {
         /// |B_N| / max |B_j|.
@@ -95,6 +101,12 @@ impl std::fmt::Display for WaveWarning {
             WaveWarning::DeepWater { kh } => {
                 write!(f, "k h = {kh:.3}: too deep for shallow-water theory")
             }
+            WaveWarning::SurfaceResidual {
+                pressure_over_rho_g_d,
+            } => write!(
+                f,
+                "surface pressure between collocation nodes reaches {pressure_over_rho_g_d:.1e} rho g d: use more modes"
+            ),
             WaveWarning::FourierTail { ratio } => write!(
                 f,
                 "Fourier coefficients decay only to {ratio:.2e} of the largest: use more modes"

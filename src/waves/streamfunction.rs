@@ -119,8 +119,11 @@ pub struct StreamFunctionWave {
     pub height_steps: usize,
     /// Newton iterations in total.
     pub iterations: usize,
-    /// Warnings (near breaking, poorly decaying Fourier series).
+    /// Warnings (near breaking, poorly decaying Fourier series, surface residual).
     pub warnings: Vec<WaveWarning>,
+    /// Accuracy estimate: max |p|/(rho g d) on the free surface midway between the collocation
+    /// nodes, where the dynamic condition is not imposed (zero for an exact solution).
+    pub surface_residual: f64,
 }
 
 // Layout of the unknown vector.
@@ -571,7 +574,7 @@ impl StreamFunctionWave {
                 limit: hmax_final,
             });
         }
-        Self {
+        let mut w = Self {
             height_m,
             depth_m: d,
             period_s: z[TAU] / (GRAVITY_M_S2 * k).sqrt(),
@@ -591,7 +594,22 @@ impl StreamFunctionWave {
             height_steps: steps,
             iterations,
             warnings,
+            surface_residual: 0.0,
+        };
+        // Accuracy estimate: the dynamic condition between the nodes (where it is not imposed).
+        let mut worst: f64 = 0.0;
+        for m in 0..n {
+            let x = (m as f64 + 0.5) * w.wavelength_m / (2.0 * n as f64);
+            let eta = w.eta(x, 0.0);
+            worst = worst.max((w.pressure_over_density(x, eta, 0.0) / (GRAVITY_M_S2 * d)).abs());
         }
+        w.surface_residual = worst;
+        if worst > 1e-4 {
+            w.warnings.push(WaveWarning::SurfaceResidual {
+                pressure_over_rho_g_d: worst,
+            });
+        }
+        w
     }
 
     /// Velocities in the wave frame and the height above the bed, all dimensionless (k, g).
