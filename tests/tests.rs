@@ -8,3 +8,4 @@ mod bathymetry_io;
 mod cli_contract;
 mod refraction;
 mod surface;
+mod waves;
