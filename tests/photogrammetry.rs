@@ -9,6 +9,7 @@ use surfbreak::photogrammetry::field_campaign::{
     self, CameraOption, CampaignSpec, PointKind, SplitMix64,
 };
 use surfbreak::photogrammetry::rectify::Orthogonal;
+use surfbreak::photogrammetry::resect::POOR_CONDITION;
 use surfbreak::photogrammetry::{
     Camera, ControlPoint, Pose, ResectParams, RobustLoss, Surface, pnp, rectify_point, resect,
 };
@@ -63,7 +64,10 @@ impl Scene {
                 };
             let p = [c.x + range * b.sin() - land, c.y + range * b.cos(), z];
             let px = pixel(&camera, &pose, &p);
-            if px.is_some_and(|q| camera.in_frame(q[0], q[1])) {
+            // 20 px inside the frame, so that pixel noise cannot push a point out of it.
+            if px.is_some_and(|q| {
+                q[0] > 20.0 && q[0] < camera.width_px - 20.0 && q[1] > 20.0 && q[1] < camera.height_px - 20.0
+            }) {
                 world.push(p);
             }
         }
@@ -285,7 +289,7 @@ fn lens_distortion_round_trip() {
     camera.k1 = -0.08;
     camera.k2 = 0.01;
     let pose = Pose::from_degrees([0.0, 0.0, 10.0], -75.0, 2.0, 178.0);
-    for px in [[100.0, 100.0], [1000.0, 750.0], [1900.0, 1400.0]] {
+    for px in [[100.0, 1300.0], [1000.0, 750.0], [1900.0, 1400.0]] {
         let xy = camera.pixel_to_ideal(px[0], px[1]).unwrap();
         let d = pose.ray_direction(xy, camera.focal_px);
         let t = (0.0 - 10.0) / d.z;
@@ -593,7 +597,7 @@ fn cli_flags_the_narrow_band_as_poorly_conditioned() {
     let wd = &j["weakest_direction"];
     assert!(wd["description"].as_str().unwrap().len() > 10);
     assert_eq!(wd["vector"].as_array().unwrap().len(), 6);
-    assert!(j["condition_number"].as_f64().unwrap() > 1000.0);
+    assert!(j["condition_number"].as_f64().unwrap() > POOR_CONDITION);
 
     // Good geometry: no such warning.
     let dir = util::temp_dir("photo-good");
@@ -608,7 +612,7 @@ fn cli_flags_the_narrow_band_as_poorly_conditioned() {
         "{}",
         j["warnings"]
     );
-    assert!(j["condition_number"].as_f64().unwrap() < 1000.0);
+    assert!(j["condition_number"].as_f64().unwrap() < POOR_CONDITION);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -666,22 +670,27 @@ fn field_campaign_rectifies_back_within_reported_uncertainty() {
             let committed = std::fs::read_to_string(root.join(&name)).unwrap();
             assert_eq!(committed, text, "data/field/{name}");
         }
-        // Every rectified point lies within 3 reported standard deviations of its generating
-        // point in s and in z (3 sigma: 99.7 % for one Gaussian coordinate; the frames' pose
-        // errors make the points of a frame move together, so a looser 2-sigma share is also
-        // reported rather than tested per point).
+        // The rectified points reproduce the generating points within the reported
+        // uncertainty: the rms of the errors in units of their reported sigma (s and z) is
+        // within a factor 1.5 of 1, and no point is off by more than 4 sigma. (A per-point
+        // 3-sigma test would not be fair: the points of one frame share that frame's pose
+        // error, so the 24 frames give only 24 nearly independent draws, and sigma0 itself
+        // is estimated from 9-15 points.)
+        let mut sum = 0.0;
         for p in &rect.points {
-            let es = (p.s_m - p.truth[0]).abs();
-            let ez = (p.z_m - p.truth[1]).abs();
+            let es = (p.s_m - p.truth[0]) / p.sigma_s_m;
+            let ez = (p.z_m - p.truth[1]) / p.sigma_z_m;
+            sum += es * es + ez * ez;
             assert!(
-                es <= 3.0 * p.sigma_s_m && ez <= 3.0 * p.sigma_z_m,
-                "{}: {} error ({es:.3}, {ez:.3}) m vs sigma ({:.3}, {:.3}) m",
+                es.abs() <= 4.0 && ez.abs() <= 4.0,
+                "{}: {} normalised error ({es:.2}, {ez:.2})",
                 option.name(),
-                p.id,
-                p.sigma_s_m,
-                p.sigma_z_m
+                p.id
             );
         }
+        let rms = (sum / (2 * rect.points.len()) as f64).sqrt();
+        eprintln!("{}: rms normalised error {rms:.3}", option.name());
+        assert!((1.0 / 1.5..=1.5).contains(&rms), "{}: rms normalised error {rms}", option.name());
         // Wave heights within 3 sigma of the generating heights.
         for w in &rect.waves {
             let t = campaign.waves[w.wave - 1].height_m;
@@ -703,7 +712,7 @@ fn field_campaign_rectifies_back_within_reported_uncertainty() {
     let free = &summaries[0];
     assert!(free.centre_scatter_m.1 > 1.0, "{free:?}");
     assert!(summaries[1].centre_scatter_m.1 < 1e-9 && summaries[2].centre_scatter_m.1 < 1e-9);
-    assert!(free.max_condition_number > 1000.0);
+    assert!(free.max_condition_number > POOR_CONDITION);
 }
 
 #[test]

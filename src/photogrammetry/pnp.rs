@@ -25,14 +25,17 @@ fn normalised(xy: &[f64; 2], focal_px: f64) -> [f64; 2] {
     [xy[0] / focal_px, -xy[1] / focal_px]
 }
 
-/// Sum of squared reprojection errors (px^2) of a pose; infinite if a point is behind.
+/// Sum of squared reprojection errors (px^2) of a pose, from the central projection whether
+/// or not a point is in front of the camera (so that a candidate pose with a point behind it
+/// is still ranked; the resection rejects such points afterwards).
 pub fn reprojection_sse(pose: &Pose, world: &[Vector3<f64>], image: &[[f64; 2]], f: f64) -> f64 {
     let mut s = 0.0;
     for (w, o) in world.iter().zip(image) {
-        match pose.project(w, f) {
-            Some(p) => s += (p[0] - o[0]).powi(2) + (p[1] - o[1]).powi(2),
-            None => return f64::INFINITY,
+        let c = pose.camera_coords(w);
+        if c.z == 0.0 {
+            return f64::INFINITY;
         }
+        s += (-f * c.x / c.z - o[0]).powi(2) + (-f * c.y / c.z - o[1]).powi(2);
     }
     s
 }

@@ -426,9 +426,25 @@ pub fn resect(
             best = Some((c, name.clone(), pose, it));
         }
     }
-    let (_, start_name, mut pose, mut iterations) = best.ok_or_else(|| {
-        PhotogrammetryError::Failed("resection did not converge from any starting pose".into())
-    })?;
+    let Some((_, start_name, mut pose, mut iterations)) = best else {
+        // No start could be refined: a control point behind every candidate camera is the
+        // user's data (wrong coordinates), not a failed computation.
+        for (_, start) in &starts {
+            if let Some((g, _)) = gcps
+                .iter()
+                .zip(&world)
+                .find(|(_, w)| start.camera_coords(w).z >= 0.0)
+            {
+                return Err(invalid(
+                    format!("gcp {:?}", g.id),
+                    "lies behind the camera (of the best pose the other points allow): check its coordinates",
+                ));
+            }
+        }
+        return Err(PhotogrammetryError::Failed(
+            "resection did not converge from any starting pose".into(),
+        ));
+    };
     let mut weights = unit.clone();
     if params.robust != RobustLoss::None {
         for _ in 0..20 {
