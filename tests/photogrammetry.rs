@@ -66,7 +66,10 @@ impl Scene {
             let px = pixel(&camera, &pose, &p);
             // 20 px inside the frame, so that pixel noise cannot push a point out of it.
             if px.is_some_and(|q| {
-                q[0] > 20.0 && q[0] < camera.width_px - 20.0 && q[1] > 20.0 && q[1] < camera.height_px - 20.0
+                q[0] > 20.0
+                    && q[0] < camera.width_px - 20.0
+                    && q[1] > 20.0
+                    && q[1] < camera.height_px - 20.0
             }) {
                 world.push(p);
             }
@@ -690,7 +693,11 @@ fn field_campaign_rectifies_back_within_reported_uncertainty() {
         }
         let rms = (sum / (2 * rect.points.len()) as f64).sqrt();
         eprintln!("{}: rms normalised error {rms:.3}", option.name());
-        assert!((1.0 / 1.5..=1.5).contains(&rms), "{}: rms normalised error {rms}", option.name());
+        assert!(
+            (1.0 / 1.5..=1.5).contains(&rms),
+            "{}: rms normalised error {rms}",
+            option.name()
+        );
         // Wave heights within 3 sigma of the generating heights.
         for w in &rect.waves {
             let t = campaign.waves[w.wave - 1].height_m;

@@ -44,15 +44,15 @@ impl Orthogonal {
         let mut xy_m = Vec::with_capacity(t.len());
         for r in 0..t.len() {
             let s = t.f64(r, cs)?;
-            if let Some(&prev) = s_m.last() {
-                if s <= prev {
-                    return Err(t
-                        .error_at(
-                            r,
-                            format!("s_m must increase along the orthogonal ({s} after {prev})"),
-                        )
-                        .into());
-                }
+            if let Some(&prev) = s_m.last()
+                && s <= prev
+            {
+                return Err(t
+                    .error_at(
+                        r,
+                        format!("s_m must increase along the orthogonal ({s} after {prev})"),
+                    )
+                    .into());
             }
             s_m.push(s);
             xy_m.push([t.f64(r, cx)?, t.f64(r, cy)?]);
