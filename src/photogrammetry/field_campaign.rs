@@ -863,7 +863,7 @@ pub fn campaign_files(c: &Campaign) -> Vec<(String, String)> {
         format!(
             "# The study's camera (BRIEF section 8): 35 mm film, 200 mm lens, scanned at 2400 dpi.\n\
              # Frame 36 x 24 mm = {:.0} x {:.0} px; principal point at the frame centre (default).\n\
-             width_px = {:.0}\nheight_px = {:.0}\nfocal_mm = {FOCAL_MM:.1}\npixel_pitch_mm = {PIXEL_PITCH_MM:.10}\n",
+             width_px = {:.0}\nheight_px = {:.0}\nfocal_mm = {FOCAL_MM:.1}\npixel_pitch_mm = {PIXEL_PITCH_MM}\n",
             cam.width_px, cam.height_px, cam.width_px, cam.height_px
         ),
     ));
@@ -1081,6 +1081,9 @@ pub struct OptionSummary {
     /// Root-mean-square distance of the rectified barrel points from the generating points
     /// in the vertical plane, m.
     pub barrel_rms_error_m: f64,
+    /// The same after removing each barrel's mean offset: the error of the barrel's shape,
+    /// which is what the cubic fit sees, m.
+    pub barrel_shape_rms_error_m: f64,
     /// Share of rectified points whose error in s and in z is within 2 reported sigma.
     pub within_2_sigma: f64,
     /// Largest condition number over the frames.
@@ -1108,10 +1111,19 @@ pub fn summarise(campaign: &Campaign, rect: &CampaignRectification) -> OptionSum
         h2 += (w.height_m - t.height_m).powi(2);
     }
     let mut b2 = 0.0;
+    let mut shape2 = 0.0;
     let mut nb = 0usize;
     for w in &rect.waves {
+        if w.barrel.is_empty() {
+            continue;
+        }
+        let m = w.barrel.len() as f64;
+        let ms = w.barrel.iter().map(|p| p.s_m - p.truth[0]).sum::<f64>() / m;
+        let mz = w.barrel.iter().map(|p| p.z_m - p.truth[1]).sum::<f64>() / m;
         for p in &w.barrel {
-            b2 += (p.s_m - p.truth[0]).powi(2) + (p.z_m - p.truth[1]).powi(2);
+            let (es, ez) = (p.s_m - p.truth[0], p.z_m - p.truth[1]);
+            b2 += es * es + ez * ez;
+            shape2 += (es - ms).powi(2) + (ez - mz).powi(2);
             nb += 1;
         }
     }
@@ -1134,6 +1146,7 @@ pub fn summarise(campaign: &Campaign, rect: &CampaignRectification) -> OptionSum
         mean_centre_error_m: (mean - truth).norm(),
         height_rms_error_m: (h2 / rect.waves.len().max(1) as f64).sqrt(),
         barrel_rms_error_m: (b2 / nb.max(1) as f64).sqrt(),
+        barrel_shape_rms_error_m: (shape2 / nb.max(1) as f64).sqrt(),
         within_2_sigma: within,
         max_condition_number: rect
             .poses
@@ -1146,12 +1159,12 @@ pub fn summarise(campaign: &Campaign, rect: &CampaignRectification) -> OptionSum
 /// The comparison of the three options as CSV.
 pub fn summary_csv(rows: &[OptionSummary]) -> String {
     let mut s = String::from(
-        "option,centre_scatter_min_m,centre_scatter_max_m,mean_x_m,mean_y_m,mean_z_m,mean_centre_error_m,height_rms_error_m,barrel_rms_error_m,within_2_sigma,max_condition_number\n",
+        "option,centre_scatter_min_m,centre_scatter_max_m,mean_x_m,mean_y_m,mean_z_m,mean_centre_error_m,height_rms_error_m,barrel_rms_error_m,barrel_shape_rms_error_m,within_2_sigma,max_condition_number\n",
     );
     for r in rows {
         let _ = writeln!(
             s,
-            "{},{:.3},{:.3},{:.3},{:.3},{:.3},{:.3},{:.4},{:.4},{:.3},{:.3e}",
+            "{},{:.3},{:.3},{:.3},{:.3},{:.3},{:.3},{:.4},{:.4},{:.4},{:.3},{:.3e}",
             r.option.name(),
             r.centre_scatter_m.0,
             r.centre_scatter_m.1,
@@ -1161,6 +1174,7 @@ pub fn summary_csv(rows: &[OptionSummary]) -> String {
             r.mean_centre_error_m,
             r.height_rms_error_m,
             r.barrel_rms_error_m,
+            r.barrel_shape_rms_error_m,
             r.within_2_sigma,
             r.max_condition_number
         );
