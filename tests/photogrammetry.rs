@@ -756,3 +756,80 @@ fn barrel_table_takes_the_fit_as_an_argument() {
     });
     assert!(e.unwrap_err().to_string().contains("wave 1"));
 }
+
+#[test]
+fn guess_and_fixed_position_with_sigma() {
+    let mut rng = SplitMix64::new(51);
+    let scene = Scene::narrow_band(12, &mut rng);
+    let gcps = scene.observe(1.0, &mut rng);
+    // A rough guess (10 m off, looking at the middle of the band) converges to the same
+    // optimum as the solver's own start.
+    let c = scene.pose.position_m;
+    let guess = surfbreak::photogrammetry::PoseGuess {
+        position_m: [c.x + 8.0, c.y - 6.0, c.z + 3.0],
+        look_at_m: [c.x, c.y - 800.0, 2.0],
+    };
+    let own = resect(&scene.camera, &gcps, &ResectParams::default()).unwrap();
+    let guessed = resect(
+        &scene.camera,
+        &gcps,
+        &ResectParams {
+            guess: Some(guess),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(guessed.start, "guess");
+    assert!(
+        centre_error(&own.pose, &guessed.pose) < 1e-4,
+        "{:?} {:?}",
+        own.pose,
+        guessed.pose
+    );
+
+    // CLI: fixed position with a stated uncertainty; it is reported as the position's sigma
+    // and widens the orientation's.
+    let dir = util::temp_dir("photo-fixed");
+    let cam = write(
+        &dir,
+        "camera.toml",
+        &format!(
+            "width_px = {}\nheight_px = {}\nfocal_px = {}\n",
+            scene.camera.width_px, scene.camera.height_px, scene.camera.focal_px
+        ),
+    );
+    let gcp = write(&dir, "gcp.csv", &gcp_csv(&gcps));
+    let fix = format!("{},{},{}", c.x, c.y, c.z);
+    let o = util::run(&[
+        "resect",
+        "--gcp",
+        &gcp,
+        "--camera",
+        &cam,
+        "--fix-position",
+        &fix,
+        "--json",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", util::stderr(&o));
+    let exact = util::json(&o);
+    assert_eq!(exact["sigma"]["x_m"].as_f64().unwrap(), 0.0);
+    let o = util::run(&[
+        "resect",
+        "--gcp",
+        &gcp,
+        "--camera",
+        &cam,
+        "--fix-position",
+        &fix,
+        "--position-sigma",
+        "2",
+        "--json",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", util::stderr(&o));
+    let j = util::json(&o);
+    assert!((j["sigma"]["y_m"].as_f64().unwrap() - 2.0).abs() < 1e-12);
+    assert!(
+        j["sigma"]["phi_deg"].as_f64().unwrap() > 2.0 * exact["sigma"]["phi_deg"].as_f64().unwrap()
+    );
+    assert_eq!(j["fixed_position"], true);
+}

@@ -4,7 +4,7 @@
 //!
 //! Steps:
 //! 1. a starting pose: from `[guess]` (position and a look-at point) when given, otherwise the
-//!    better (by reprojection error) of the DLT and EPnP ([`pnp`](super::pnp)); with the
+//!    better (by reprojection error) of the DLT and EPnP ([`pnp`] module); with the
 //!    position fixed, the orientation from the bearings (SVD);
 //! 2. Levenberg-Marquardt ([`lm`](super::lm), run by argmin's `Executor`) on the image
 //!    residuals in pixels, optionally inside an iteratively re-weighted loop with Huber or
