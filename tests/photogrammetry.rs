@@ -661,6 +661,35 @@ fn field_campaign_files_are_the_generator_output() {
     assert!(((p[0] - r[0]).hypot(p[1] - r[1]) - b.length_m()).abs() < 1e-12);
 }
 
+/// Two CSV texts with the same cells, numbers equal to within 2 units of their last printed
+/// digit (the least-squares solutions converge to about 1e-6 of the weakest direction's
+/// sigma, so a printed digit can flip between platforms; the generator's own files, which
+/// involve no iteration, are compared exactly).
+fn same_csv(a: &str, b: &str, name: &str) {
+    let (la, lb): (Vec<&str>, Vec<&str>) = (a.lines().collect(), b.lines().collect());
+    assert_eq!(la.len(), lb.len(), "{name}: line count");
+    for (x, y) in la.iter().zip(&lb) {
+        let (fx, fy): (Vec<&str>, Vec<&str>) = (x.split(',').collect(), y.split(',').collect());
+        assert_eq!(fx.len(), fy.len(), "{name}: {x} vs {y}");
+        for (u, v) in fx.iter().zip(&fy) {
+            match (u.parse::<f64>(), v.parse::<f64>()) {
+                (Ok(p), Ok(q)) => {
+                    let digits = u.split(['e', 'E']).next().unwrap_or("");
+                    let dec = digits.split('.').nth(1).map_or(0, |d| d.len()) as i32;
+                    let exp = u
+                        .split(['e', 'E'])
+                        .nth(1)
+                        .and_then(|e| e.parse::<i32>().ok())
+                        .unwrap_or(0);
+                    let tol = 2.0 * 10f64.powi(exp - dec);
+                    assert!((p - q).abs() <= tol, "{name}: {x} vs {y}");
+                }
+                _ => assert_eq!(u, v, "{name}: {x} vs {y}"),
+            }
+        }
+    }
+}
+
 #[test]
 fn field_campaign_rectifies_back_within_reported_uncertainty() {
     let campaign = field_campaign::generate(&CampaignSpec::default());
@@ -671,7 +700,7 @@ fn field_campaign_rectifies_back_within_reported_uncertainty() {
         // The committed rectified files are this computation's output.
         for (name, text) in field_campaign::rectification_files(&rect) {
             let committed = std::fs::read_to_string(root.join(&name)).unwrap();
-            assert_eq!(committed, text, "data/field/{name}");
+            same_csv(&committed, &text, &name);
         }
         // The rectified points reproduce the generating points within the reported
         // uncertainty: the rms of the errors in units of their reported sigma (s and z) is
@@ -713,7 +742,11 @@ fn field_campaign_rectifies_back_within_reported_uncertainty() {
         summaries.push(field_campaign::summarise(&campaign, &rect));
     }
     let committed = std::fs::read_to_string(root.join("rectified/summary.csv")).unwrap();
-    assert_eq!(committed, field_campaign::summary_csv(&summaries));
+    same_csv(
+        &committed,
+        &field_campaign::summary_csv(&summaries),
+        "summary.csv",
+    );
     // The options differ as in the study: free resection scatters the camera centre by metres
     // or more; the two fixed options do not scatter at all.
     let free = &summaries[0];

@@ -100,6 +100,13 @@ where
                 continue;
             };
             let delta = -chol.solve(&g);
+            // Predicted decrease of the Gauss-Newton model ||r + J delta||^2: when even that
+            // is at rounding level, the minimum is reached (saves the futile damping retries).
+            let pred = -(2.0 * g.dot(&delta) + (&j * &delta).norm_squared());
+            if pred <= 1e-13 * cost {
+                self.converged = true;
+                return Ok((state.param(p).residuals(r).cost(cost), None));
+            }
             let trial = &p + &delta;
             let accepted = match problem.apply(&trial) {
                 Ok(rt) => {
