@@ -3,3 +3,4 @@
 mod util;
 
 mod cli_contract;
+mod sph;

@@ -1,7 +1,42 @@
-//! Weakly compressible SPH in 2D (BRIEF section 4, eq. 8-21).
+//! Weakly compressible SPH in 2D (BRIEF section 4, eq. 8-21; REFERENCES.md 5).
 //!
-//! Filled by issues 5 and 6.
+//! Defaults are the modern choices that avoid the study's failures: Wendland C2 kernel
+//! (h = 1.3 dp), continuity density with Fourtakas delta-SPH diffusion, Tait EOS with c0 from
+//! a Mach target, Monaghan artificial viscosity, symplectic position-Verlet with an adaptive
+//! CFL step, several layers of dynamic boundary particles, and hydrostatic initial states.
+//! The study's options (cubic spline, Thomas-Couchman, its own kernel, predictor-corrector,
+//! ghost Lennard-Jones and normal/tangential walls, laminar + SPS, XSPH, Shepard, VMOSS-like
+//! settling) are enum choices in [`SphParams`].
+//!
+//! Layout: [`ParticleSet`] (structure-of-arrays), [`neighbours`] (cell-linked list with
+//! particles sorted by cell), [`kernel`], [`equations`] (EOS and the one-pass rate loop),
+//! [`integrator`], [`timestep`], [`boundary`] (moving walls), [`energy`], [`diagnostics`],
+//! [`cases`], [`vtk`], [`checkpoint`], [`run`] (the driver), [`SphWorld`].
 
+pub mod boundary;
+pub mod cases;
+pub mod checkpoint;
+pub mod diagnostics;
+pub mod energy;
+pub mod equations;
 mod error;
+pub mod integrator;
+pub mod kernel;
+pub mod neighbours;
+pub mod params;
+pub mod particles;
+pub mod run;
+pub mod timestep;
+pub mod vtk;
+pub mod world;
 
-pub use error::SphError;
+pub use boundary::{BoundaryMotion, SampledPath, Translation};
+pub use cases::{build_case, Case};
+pub use equations::Tait;
+pub use error::{DivergenceKind, ParticleState, SphError};
+pub use params::{
+    BoundaryKind, DensityDiffusion, IntegratorKind, KernelKind, SphParams, ViscosityKind,
+};
+pub use particles::{ParticleKind, ParticleSet};
+pub use run::{run, RunOptions, RunSummary};
+pub use world::SphWorld;

@@ -1,0 +1,42 @@
+//! SPH step speed on the 2D dam break (issue 5): fluid particle-steps per second for
+//! 10k / 50k / 200k fluid particles on 1 and 2 threads, full steps of the default scheme.
+//! Run: `cargo bench --bench sph`.
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use surfbreak::sph::build_case;
+
+fn dambreak(n: usize, threads: usize) -> surfbreak::sph::Case {
+    let a = 0.05715f64;
+    let dp = a / (n as f64).sqrt();
+    let sets = vec![
+        ("dp_m".to_string(), format!("{dp}")),
+        ("threads".to_string(), threads.to_string()),
+    ];
+    let mut c = build_case("dambreak", &sets).expect("dam break builds");
+    // get past the first, unrepresentative step (all particles at rest)
+    for _ in 0..3 {
+        c.world.step().expect("step");
+    }
+    c
+}
+
+fn bench(c: &mut Criterion) {
+    let mut g = c.benchmark_group("sph_dambreak_step");
+    g.sample_size(10);
+    for n in [10_000usize, 50_000, 200_000] {
+        for threads in [1usize, 2] {
+            let mut case = dambreak(n, threads);
+            let nf = case.world.n_fluid() as u64;
+            g.throughput(Throughput::Elements(nf));
+            g.bench_with_input(
+                BenchmarkId::new(format!("{}k_threads", n / 1000), threads),
+                &threads,
+                |b, _| b.iter(|| case.world.step().expect("step")),
+            );
+        }
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

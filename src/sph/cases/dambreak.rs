@@ -1,0 +1,80 @@
+//! Dam break: collapse of a square water column of side a against the back wall
+//! (Martin and Moyce 1952; BRIEF section 5; REFERENCES.md 1).
+
+use super::{domain_around, fill_rect, finish_ids, hydrostatic_density, sound_speed, tank, Probe};
+use crate::sph::world::Container;
+use crate::sph::{ParticleSet, SphError, SphParams, SphWorld, Tait};
+
+/// Martin and Moyce (1952), square column (n^2 = 1): surge front Z = x/a against
+/// T = t sqrt(g/a), as reproduced in jax-sph `validation/ref/dambreak_data.py` (and digitised
+/// in TrixiParticles.jl `validation/dam_break_2d/exp_surge_front.csv`, agreeing to 0.01);
+/// REFERENCES.md 1.2.
+pub const MARTIN_MOYCE_SQUARE: [(f64, f64); 20] = [
+    (0.43, 1.11),
+    (0.62, 1.22),
+    (0.80, 1.44),
+    (0.97, 1.67),
+    (1.14, 1.89),
+    (1.29, 2.11),
+    (1.45, 2.33),
+    (1.62, 2.56),
+    (1.76, 2.78),
+    (1.93, 3.00),
+    (2.07, 3.22),
+    (2.24, 3.44),
+    (2.40, 3.67),
+    (2.54, 3.89),
+    (2.71, 4.11),
+    (2.87, 4.33),
+    (3.04, 4.56),
+    (3.21, 4.78),
+    (3.29, 4.89),
+    (3.32, 5.00),
+];
+
+pub(super) fn defaults(p: &mut SphParams) {
+    let a = 0.05715;
+    // the study's 2916 = 54^2 particles
+    p.dp_m = a / 54.0;
+    // T = t sqrt(g/a) up to 3.2
+    p.t_end_s = 3.2 * (a / crate::GRAVITY_M_S2).sqrt();
+    p.output_every_s = 0.005;
+}
+
+pub(super) fn build(params: SphParams, a: f64, tank_len: f64) -> Result<(SphWorld, Probe), SphError> {
+    let dp = params.dp_m;
+    let g = -params.gravity_m_s2[1];
+    // Mach 0.1 on v_max = sqrt(2 g a) (BRIEF section 4): c0 = 10.587 m/s for a = 57.15 mm
+    let c0 = sound_speed(&params, (2.0 * g * a).sqrt());
+    let eos = Tait::new(params.rho0_kg_m3, c0);
+    let n = (a / dp + 1e-9).floor();
+    let top = n * dp;
+    let mut fluid = ParticleSet::default();
+    fill_rect(&mut fluid, 0.0, top, 0.0, top, dp, |_, z| hydrostatic_density(&eos, g, top, z));
+    let mut bound = ParticleSet::default();
+    tank(&mut bound, &params, &eos, tank_len, 2.0 * a, top);
+    finish_ids(&fluid, &mut bound);
+    let dom = domain_around(&fluid, &bound, 4.0 * params.h_m(), 4.0 * a);
+    let mut w = SphWorld::new(params, fluid, bound, dom, c0, Vec::new())?;
+    w.container = Some(Container {
+        x_min: 0.0,
+        x_max: tank_len,
+        z_min: 0.0,
+    });
+    Ok((w, Probe::DamBreak { a_m: a }))
+}
+
+/// The surge front, m from the back wall: the leading edge `x + dp/2` of the foremost fluid
+/// particle within `0.1 a + dp` of the bed (REFERENCES.md 1: measure at a small fixed height).
+pub fn front_m(w: &SphWorld, a: f64) -> f64 {
+    let dp = w.params.dp_m;
+    let f = &w.fluid;
+    let lim = 0.1 * a + dp;
+    let mut front = f64::NEG_INFINITY;
+    for i in 0..f.len() {
+        if f.z[i] < lim {
+            front = front.max(f.x[i] + 0.5 * dp);
+        }
+    }
+    front
+}

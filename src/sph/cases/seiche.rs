@@ -1,0 +1,90 @@
+//! Seiche in a closed rectangular basin (BRIEF section 5; REFERENCES.md 7): mode 1 started
+//! from the linear standing wave at the instant of zero velocity,
+//! `eta = a cos(k x)`, `p = rho0 g ((h - z) + eta cosh(k z)/cosh(k h))` (z from the bed).
+
+use super::{domain_around, finish_ids, sound_speed, tank, Probe};
+use crate::sph::world::Container;
+use crate::sph::{ParticleSet, SphError, SphParams, SphWorld, Tait};
+
+pub(super) fn defaults(p: &mut SphParams) {
+    p.dp_m = 0.02;
+    // about 2.3 periods of the default basin (T = 1.977 s)
+    p.t_end_s = 4.6;
+    p.output_every_s = 0.02;
+}
+
+/// The mode-1 period from full linear dispersion, s (REFERENCES.md 7):
+/// `T = 2 pi / sqrt(g k tanh(k h))`, `k = pi/L`.
+pub fn linear_period(length: f64, depth: f64) -> f64 {
+    let k = std::f64::consts::PI / length;
+    2.0 * std::f64::consts::PI / (crate::GRAVITY_M_S2 * k * (k * depth).tanh()).sqrt()
+}
+
+pub(super) fn build(
+    params: SphParams,
+    length: f64,
+    depth: f64,
+    amp: f64,
+) -> Result<(SphWorld, Probe), SphError> {
+    let dp = params.dp_m;
+    let g = -params.gravity_m_s2[1];
+    if amp >= depth {
+        return Err(SphError::invalid("amplitude_m", "must be smaller than depth_m"));
+    }
+    let c0 = sound_speed(&params, (g * depth).sqrt());
+    let eos = Tait::new(params.rho0_kg_m3, c0);
+    let k = std::f64::consts::PI / length;
+    let nx = (length / dp + 1e-9).floor() as usize;
+    let mut fluid = ParticleSet::default();
+    for i in 0..nx {
+        let x = (i as f64 + 0.5) * dp;
+        let eta = amp * (k * x).cos();
+        let top = depth + eta;
+        let mut j = 0;
+        loop {
+            let z = (j as f64 + 0.5) * dp;
+            if z >= top {
+                break;
+            }
+            let p = eos.rho0 * g * ((depth - z) + eta * (k * z).cosh() / (k * depth).cosh());
+            let id = fluid.len() as u32;
+            fluid.push_fluid(id, x, z, 0.0, 0.0, eos.density(p.max(0.0)));
+            j += 1;
+        }
+    }
+    let mut bound = ParticleSet::default();
+    tank(&mut bound, &params, &eos, nx as f64 * dp, depth + 2.0 * amp + 3.0 * dp, depth);
+    finish_ids(&fluid, &mut bound);
+    let dom = domain_around(&fluid, &bound, 4.0 * params.h_m(), 0.5 * depth);
+    let mut w = SphWorld::new(params, fluid, bound, dom, c0, Vec::new())?;
+    let len = nx as f64 * dp;
+    w.container = Some(Container {
+        x_min: 0.0,
+        x_max: len,
+        z_min: 0.0,
+    });
+    Ok((
+        w,
+        Probe::Seiche {
+            length_m: len,
+            depth_m: depth,
+        },
+    ))
+}
+
+/// The period from the zero crossings of the centre-of-mass offset (linear interpolation
+/// between outputs): twice the mean interval between successive crossings, s.
+pub fn period_from_rows(rows: &[[f64; 2]]) -> Option<f64> {
+    let mut crossings = Vec::new();
+    for w in rows.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        if (a[1] < 0.0) != (b[1] < 0.0) && a[1] != b[1] {
+            crossings.push(a[0] + (b[0] - a[0]) * a[1] / (a[1] - b[1]));
+        }
+    }
+    if crossings.len() < 2 {
+        return None;
+    }
+    let n = crossings.len() - 1;
+    Some(2.0 * (crossings[n] - crossings[0]) / n as f64)
+}

@@ -1,0 +1,309 @@
+//! The rate pass: for one particle, one sweep over its neighbours (gather form) gives the
+//! density rate and the acceleration together. No atomics: each particle sums its own
+//! neighbours in a fixed order (cell rows, then sorted index), so the numbers do not depend
+//! on the thread count.
+//!
+//! Per fluid pair (a, b), with `F = (1/r) dW/dr` so that `grad_a W_ab = F r_ab`:
+//! - continuity (BRIEF eq. 8): `d rho_a/dt = sum_b m_b v_ab . r_ab F`;
+//! - density diffusion (REFERENCES.md 5.5): `D_a = 2 delta h c0 sum_b [(rho_b - rho_a) - drho^H_ab]
+//!   (-F r^2)/(r^2 + eta^2) m_b/rho_b`, with `drho^H_ab` the hydrostatic difference (Fourtakas)
+//!   or 0 (Molteni-Colagrossi); boundary neighbours are left out (DualSPHysics DDT=3);
+//! - momentum (BRIEF eq. 10): `dv_a/dt = -sum_b m_b (P_a/rho_a^2 + P_b/rho_b^2 + Pi_ab) F r_ab + g`;
+//! - Monaghan viscosity (BRIEF eq. 11, REFERENCES.md 5.3, cbar = c0 as in DualSPHysics).
+
+use super::Tait;
+use crate::sph::kernel::Kernel;
+use crate::sph::neighbours::CellGrid;
+use crate::sph::params::{BoundaryKind, DensityDiffusion};
+use crate::sph::ParticleSet;
+
+/// Constants of the rate pass, derived once from [`crate::sph::SphParams`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Constants {
+    /// Smoothing length h, m.
+    pub h: f64,
+    /// Initial spacing dp, m.
+    pub dp: f64,
+    /// (2h)^2, m^2.
+    pub support2: f64,
+    /// eta^2 = 0.01 h^2, m^2.
+    pub eta2: f64,
+    /// Particle mass per metre of width, kg/m (rho0 dp^2).
+    pub mass: f64,
+    /// The equation of state.
+    pub eos: Tait,
+    /// alpha c0 of the artificial viscosity, m/s (0 when off).
+    pub alpha_c0: f64,
+    /// Gravity (x, z), m/s^2.
+    pub g: [f64; 2],
+    /// Density diffusion kind.
+    pub diffusion: DensityDiffusion,
+    /// 2 delta h c0, m^2/s.
+    pub delta_coef: f64,
+    /// rho0 |g| / B of the Fourtakas hydrostatic term, 1/m.
+    pub fourtakas_k: f64,
+    /// XSPH epsilon (0 off).
+    pub xsph_eps: f64,
+    /// Laminar kinematic viscosity, m^2/s (0 off).
+    pub nu: f64,
+    /// Whether SPS stresses are added.
+    pub sps: bool,
+    /// Wall model.
+    pub boundary: BoundaryKind,
+    /// Lennard-Jones strength D, m^2/s^2.
+    pub lj_d: f64,
+    /// beta of the normal/tangential wall.
+    pub nt_beta: f64,
+}
+
+/// What the pass returns for one fluid particle.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct FluidRate {
+    /// Acceleration x, m/s^2.
+    pub ax: f64,
+    /// Acceleration z, m/s^2.
+    pub az: f64,
+    /// Density rate, kg/m^3/s.
+    pub drho: f64,
+    /// Energy loss rate per unit mass (viscous dissipation and density-diffusion work), W/kg.
+    pub loss: f64,
+    /// max_b h |v_ab . r_ab| / (r^2 + eta^2), m/s (for the time step).
+    pub sig: f64,
+    /// XSPH velocity correction x, m/s.
+    pub xs_x: f64,
+    /// XSPH velocity correction z, m/s.
+    pub xs_z: f64,
+    /// Wall potential energy per unit mass (Lennard-Jones walls), J/kg.
+    pub pot: f64,
+}
+
+/// The rates of fluid particle `i` (see the module doc). `tau` holds per-fluid-particle SPS
+/// stresses divided by rho^2 (`[xx, xz, zz]`) or is empty.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub fn fluid_rate<K: Kernel>(
+    i: usize,
+    k: &K,
+    c: &Constants,
+    grid: &CellGrid,
+    f: &ParticleSet,
+    fstarts: &[u32],
+    b: &ParticleSet,
+    bstarts: &[u32],
+    tau: &[[f64; 3]],
+) -> FluidRate {
+    let xi = f.x[i];
+    let zi = f.z[i];
+    let ui = f.u[i];
+    let wi = f.w[i];
+    let ri = f.rho[i];
+    let pti = f.pt[i];
+    let h = c.h;
+    let s2 = c.support2;
+    let eta2 = c.eta2;
+    let alpha_c0 = c.alpha_c0;
+    let diff = c.diffusion != DensityDiffusion::None;
+    let fourtakas = c.diffusion == DensityDiffusion::Fourtakas;
+    let rho0 = c.eos.rho0;
+    let xsph = c.xsph_eps > 0.0;
+    let laminar = c.nu > 0.0;
+    let sps = c.sps && !tau.is_empty();
+    let (mut ax, mut az, mut drho, mut dd) = (0.0, 0.0, 0.0, 0.0);
+    let (mut lv, mut lvb, mut sig) = (0.0, 0.0, 0.0f64);
+    let (mut xs_x, mut xs_z, mut pot) = (0.0, 0.0, 0.0);
+    let tau_i = if sps { tau[i] } else { [0.0; 3] };
+
+    // fluid neighbours
+    for (a, e) in grid.block(f.cell[i], fstarts) {
+        let xs = &f.x[a..e];
+        let n = xs.len();
+        let zs = &f.z[a..a + n];
+        let us = &f.u[a..a + n];
+        let ws = &f.w[a..a + n];
+        let rs = &f.rho[a..a + n];
+        let ps = &f.pt[a..a + n];
+        for j in 0..n {
+            let dx = xi - xs[j];
+            let dz = zi - zs[j];
+            let r2 = dx * dx + dz * dz;
+            if !(r2 < s2 && r2 > 0.0) {
+                continue;
+            }
+            let r = r2.sqrt();
+            let fac = k.grad_factor(r);
+            let du = ui - us[j];
+            let dw = wi - ws[j];
+            let vr = du * dx + dw * dz;
+            let inv = 1.0 / (r2 + eta2);
+            let rj = rs[j];
+            drho += vr * fac;
+            let mut pij = pti + ps[j];
+            if vr < 0.0 {
+                let pi = -alpha_c0 * h * vr * inv * 2.0 / (ri + rj);
+                pij += pi;
+                lv += pi * vr * fac;
+            }
+            let s = h * vr.abs() * inv;
+            if s > sig {
+                sig = s;
+            }
+            ax -= pij * fac * dx;
+            az -= pij * fac * dz;
+            if diff {
+                let mut d = rj - ri;
+                if fourtakas {
+                    // rho0 [(1 + x)^(1/7) - 1] to second order in x = rho0 g z_ab / B
+                    // (|x| < 7 g 2h / c0^2 ~ 1e-4, so the dropped x^3 term is ~1e-13 relative)
+                    let x = c.fourtakas_k * dz;
+                    d -= rho0 * (x / 7.0) * (1.0 - 3.0 * x / 7.0);
+                }
+                dd += d * (-fac * r2) * inv / rj;
+            }
+            if laminar {
+                let kf = 4.0 * c.nu * fac * r2 / ((ri + rj) * (r2 + eta2));
+                ax += kf * du;
+                az += kf * dw;
+                lv -= kf * (du * du + dw * dw);
+            }
+            if sps {
+                let tj = tau[a + j];
+                let txx = tau_i[0] + tj[0];
+                let txz = tau_i[1] + tj[1];
+                let tzz = tau_i[2] + tj[2];
+                ax += (txx * dx + txz * dz) * fac;
+                az += (txz * dx + tzz * dz) * fac;
+            }
+            if xsph {
+                let wk = k.w(r);
+                let g = wk * 2.0 / (ri + rj);
+                xs_x -= du * g;
+                xs_z -= dw * g;
+            }
+        }
+    }
+
+    // boundary neighbours
+    if !b.is_empty() {
+        for (a, e) in grid.block(f.cell[i], bstarts) {
+            for j in a..e {
+                let dx = xi - b.x[j];
+                let dz = zi - b.z[j];
+                let r2 = dx * dx + dz * dz;
+                if !(r2 < s2 && r2 > 0.0) {
+                    continue;
+                }
+                let du = ui - b.u[j];
+                let dw = wi - b.w[j];
+                let vr = du * dx + dw * dz;
+                let inv = 1.0 / (r2 + eta2);
+                match c.boundary {
+                    BoundaryKind::Dynamic => {
+                        let r = r2.sqrt();
+                        let fac = k.grad_factor(r);
+                        let rj = b.rho[j];
+                        drho += vr * fac;
+                        let mut pij = pti + b.pt[j];
+                        if vr < 0.0 {
+                            let pi = -alpha_c0 * h * vr * inv * 2.0 / (ri + rj);
+                            pij += pi;
+                            lvb += pi * vr * fac;
+                        }
+                        let s = h * vr.abs() * inv;
+                        if s > sig {
+                            sig = s;
+                        }
+                        ax -= pij * fac * dx;
+                        az -= pij * fac * dz;
+                        if laminar {
+                            let kf = 4.0 * c.nu * fac * r2 / ((ri + rj) * (r2 + eta2));
+                            ax += kf * du;
+                            az += kf * dw;
+                            lvb -= kf * (du * du + dw * dw);
+                        }
+                    }
+                    BoundaryKind::GhostLj => {
+                        // BRIEF eq. 20 in Monaghan's (1994) force form, r0 = dp:
+                        // f = D ((r0/r)^4 - (r0/r)^2) r_ab / r^2 for r < r0;
+                        // potential D ((r0/r)^4/4 - (r0/r)^2/2 + 1/4), zero at r0.
+                        let r02 = c.dp * c.dp;
+                        if r2 < r02 {
+                            let q2 = r02 / r2;
+                            let q4 = q2 * q2;
+                            let fm = c.lj_d * (q4 - q2) / r2;
+                            ax += fm * dx;
+                            az += fm * dz;
+                            pot += c.lj_d * (0.25 * q4 - 0.5 * q2 + 0.25);
+                        }
+                    }
+                    BoundaryKind::NormalTangential => {
+                        // BRIEF eq. 21 (Monaghan and Kos): f = n R(y) P(x) m_b/(m_a + m_b)
+                        let (nx, nz) = (b.nx[j], b.nz[j]);
+                        let y = dx * nx + dz * nz;
+                        let two_dp = 2.0 * c.dp;
+                        if y > 0.0 && y < two_dp && (nx != 0.0 || nz != 0.0) {
+                            let tx = dx - y * nx;
+                            let tz = dz - y * nz;
+                            let xt2 = tx * tx + tz * tz;
+                            if xt2 < c.dp * c.dp {
+                                let c0 = c.eos.c0;
+                                let vn = du * nx + dw * nz;
+                                let a_coef = (0.01 * c0 * c0 - c.nt_beta * c0 * vn.min(0.0)) / h;
+                                let q = y / two_dp;
+                                let sq = q.sqrt();
+                                let rr = a_coef * (1.0 / sq - sq);
+                                let pp = 0.5
+                                    * (1.0 + (std::f64::consts::PI * xt2.sqrt() / c.dp).cos());
+                                let fm = 0.5 * rr * pp;
+                                ax += fm * nx;
+                                az += fm * nz;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    let m = c.mass;
+    let dterm = c.delta_coef * m * dd;
+    FluidRate {
+        ax: m * ax + c.g[0],
+        az: m * az + c.g[1],
+        drho: m * drho + dterm,
+        loss: m * (0.5 * lv + lvb) - pti * dterm,
+        sig,
+        xs_x: c.xsph_eps * m * xs_x,
+        xs_z: c.xsph_eps * m * xs_z,
+        pot,
+    }
+}
+
+/// Density rate of dynamic boundary particle `i` from its fluid neighbours (continuity,
+/// BRIEF eq. 8), kg/m^3/s.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub fn boundary_drho<K: Kernel>(
+    i: usize,
+    k: &K,
+    c: &Constants,
+    grid: &CellGrid,
+    b: &ParticleSet,
+    f: &ParticleSet,
+    fstarts: &[u32],
+) -> f64 {
+    let (xi, zi, ui, wi) = (b.x[i], b.z[i], b.u[i], b.w[i]);
+    let mut drho = 0.0;
+    for (a, e) in grid.block(b.cell[i], fstarts) {
+        for j in a..e {
+            let dx = xi - f.x[j];
+            let dz = zi - f.z[j];
+            let r2 = dx * dx + dz * dz;
+            if !(r2 < c.support2 && r2 > 0.0) {
+                continue;
+            }
+            let fac = k.grad_factor(r2.sqrt());
+            drho += ((ui - f.u[j]) * dx + (wi - f.w[j]) * dz) * fac;
+        }
+    }
+    c.mass * drho
+}

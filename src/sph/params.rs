@@ -1,0 +1,274 @@
+//! Run parameters of the SPH solver: plain, documented data with `Default` as the only source
+//! of defaults (STYLE.md B, habit 1). Choices the study compared are enums.
+
+use serde::{Deserialize, Serialize};
+
+/// The smoothing kernel (BRIEF eq. 15-18).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum KernelKind {
+    /// Wendland C2 (default): no pairing instability, smooth, cheap.
+    WendlandC2,
+    /// Cubic spline (BRIEF eq. 15), prone to pairing below q = 2/3.
+    CubicSpline,
+    /// Cubic spline with the Thomas-Couchman gradient (BRIEF eq. 16).
+    CubicSplineTc,
+    /// The study's monotonic-gradient kernel (BRIEF eq. 17-18).
+    Vaughan,
+}
+
+/// The time integrator.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum IntegratorKind {
+    /// Symplectic position-Verlet of DualSPHysics (REFERENCES.md 5.7), default.
+    Symplectic,
+    /// The study's predictor-corrector (Monaghan's variant reusing the last derivative).
+    PredictorCorrector,
+}
+
+/// The wall model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum BoundaryKind {
+    /// Dynamic boundary particles (Crespo et al. 2007), several layers, default.
+    Dynamic,
+    /// One row of ghost points with a Lennard-Jones repulsion (BRIEF eq. 20).
+    GhostLj,
+    /// Monaghan-Kos normal/tangential boundary force (BRIEF eq. 21).
+    NormalTangential,
+}
+
+/// The viscosity model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ViscosityKind {
+    /// Monaghan artificial viscosity (BRIEF eq. 11), coefficient `alpha`.
+    Artificial,
+    /// Laminar viscosity `nu_m2_s` (Lo and Shao 2002) plus SPS turbulence (Dalrymple and Rogers 2006).
+    LaminarSps,
+}
+
+/// Density diffusion (delta-SPH family, REFERENCES.md 5.5).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum DensityDiffusion {
+    /// None (the study's scheme).
+    None,
+    /// Molteni and Colagrossi (2009).
+    MolteniColagrossi,
+    /// Fourtakas et al. (2019), hydrostatic part removed; boundary neighbours left out of the
+    /// sum (DualSPHysics DDT=3). Default.
+    Fourtakas,
+}
+
+/// All numerical parameters of an SPH run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SphParams {
+    /// Initial particle spacing dp, m. Default 0.01 (cases set their own).
+    pub dp_m: f64,
+    /// Smoothing length over spacing, h/dp. Default 1.3: with Wendland C2 (support 2h = 2.6 dp)
+    /// about 21 neighbours in 2D, which is enough for a consistent gradient with a kernel that
+    /// does not pair, and is the ratio of PySPH's reference dam break (so the speeds compare).
+    pub h_over_dp: f64,
+    /// Kernel. Default Wendland C2.
+    pub kernel: KernelKind,
+    /// Time integrator. Default symplectic.
+    pub integrator: IntegratorKind,
+    /// Wall model. Default dynamic boundary particles.
+    pub boundary: BoundaryKind,
+    /// Viscosity model. Default artificial.
+    pub viscosity: ViscosityKind,
+    /// Artificial viscosity coefficient alpha (BRIEF eq. 11). Default 0.01 (DualSPHysics waves).
+    pub alpha: f64,
+    /// Kinematic viscosity for the laminar model, m^2/s. Default 1e-6 (water).
+    pub nu_m2_s: f64,
+    /// Density diffusion. Default Fourtakas.
+    pub density_diffusion: DensityDiffusion,
+    /// Density diffusion coefficient delta. Default 0.1.
+    pub delta: f64,
+    /// XSPH coefficient epsilon (BRIEF eq. 13); 0 disables. Default 0.
+    pub xsph_eps: f64,
+    /// Shepard density re-initialisation every this many steps; 0 disables. Default 0.
+    pub shepard_every: u32,
+    /// Reference density rho0, kg/m^3. Default 1000.
+    pub rho0_kg_m3: f64,
+    /// Mach number target: c0 = v_ref / mach with the case's reference speed. Default 0.1.
+    pub mach: f64,
+    /// Speed of sound c0, m/s; when set it overrides the Mach target. Default none.
+    pub c0_m_s: Option<f64>,
+    /// CFL number of the variable time step (REFERENCES.md 5.7). Default 0.2.
+    pub cfl: f64,
+    /// Gravity (x, z), m/s^2. Default (0, -9.81).
+    pub gravity_m_s2: [f64; 2],
+    /// End of the run, s of simulated time. Default 1 (cases set their own).
+    pub t_end_s: f64,
+    /// Interval between outputs (frames, energy rows, checkpoint), s. Default 0.05.
+    pub output_every_s: f64,
+    /// Worker threads; 0 uses rayon's default (all cores). Default 0.
+    pub threads: usize,
+    /// VMOSS-like settling: for this many initial steps, zero horizontal velocities every step
+    /// and all velocities every `settling_reset_every` steps. Default 0 (no settling needed:
+    /// the cases start hydrostatic).
+    pub settling_steps: u32,
+    /// See `settling_steps`. Default 10.
+    pub settling_reset_every: u32,
+    /// Lennard-Jones strength D for ghost walls (BRIEF eq. 20), m^2/s^2; 0 means 5 g H with
+    /// the case's depth scale. Default 0.
+    pub lj_strength_m2_s2: f64,
+    /// beta of the normal/tangential wall's approach term (BRIEF eq. 21). Default 1.
+    pub nt_beta: f64,
+    /// Lowest density accepted, as a fraction of rho0, before the run is declared diverged. Default 0.8.
+    pub rho_min_ratio: f64,
+    /// Highest density accepted, as a fraction of rho0. Default 1.25.
+    pub rho_max_ratio: f64,
+    /// Stop after this many steps even before `t_end_s` (0: no limit). Default 0.
+    pub max_steps: u64,
+}
+
+impl Default for SphParams {
+    fn default() -> Self {
+        Self {
+            dp_m: 0.01,
+            h_over_dp: 1.3,
+            kernel: KernelKind::WendlandC2,
+            integrator: IntegratorKind::Symplectic,
+            boundary: BoundaryKind::Dynamic,
+            viscosity: ViscosityKind::Artificial,
+            alpha: 0.01,
+            nu_m2_s: 1e-6,
+            density_diffusion: DensityDiffusion::Fourtakas,
+            delta: 0.1,
+            xsph_eps: 0.0,
+            shepard_every: 0,
+            rho0_kg_m3: 1000.0,
+            mach: 0.1,
+            c0_m_s: None,
+            cfl: 0.2,
+            gravity_m_s2: [0.0, -crate::GRAVITY_M_S2],
+            t_end_s: 1.0,
+            output_every_s: 0.05,
+            threads: 0,
+            settling_steps: 0,
+            settling_reset_every: 10,
+            lj_strength_m2_s2: 0.0,
+            nt_beta: 1.0,
+            rho_min_ratio: 0.8,
+            rho_max_ratio: 1.25,
+            max_steps: 0,
+        }
+    }
+}
+
+impl SphParams {
+    /// Smoothing length h, m.
+    pub fn h_m(&self) -> f64 {
+        self.h_over_dp * self.dp_m
+    }
+
+    /// Apply one `KEY=VALUE` override of the keys every case accepts (CONTRACT.md).
+    /// Returns `Ok(false)` when the key is not a solver key (it may be a case key).
+    pub fn set(&mut self, key: &str, value: &str) -> Result<bool, super::SphError> {
+        use super::SphError;
+        let num = |v: &str| -> Result<f64, SphError> {
+            v.trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|x| x.is_finite())
+                .ok_or_else(|| SphError::invalid(key, format!("expected a number, got {v:?}")))
+        };
+        let pos = |v: &str| -> Result<f64, SphError> {
+            let x = num(v)?;
+            if x > 0.0 {
+                Ok(x)
+            } else {
+                Err(SphError::invalid(key, format!("expected a positive number, got {v}")))
+            }
+        };
+        let nonneg = |v: &str| -> Result<f64, SphError> {
+            let x = num(v)?;
+            if x >= 0.0 {
+                Ok(x)
+            } else {
+                Err(SphError::invalid(key, format!("expected a number >= 0, got {v}")))
+            }
+        };
+        let int = |v: &str| -> Result<u64, SphError> {
+            v.trim()
+                .parse::<u64>()
+                .map_err(|_| SphError::invalid(key, format!("expected a whole number >= 0, got {v:?}")))
+        };
+        let choice = |v: &str, names: &[&str]| -> Result<usize, SphError> {
+            names.iter().position(|n| *n == v.trim()).ok_or_else(|| {
+                SphError::invalid(key, format!("expected one of {}, got {v:?}", names.join(", ")))
+            })
+        };
+        match key {
+            "dp_m" => self.dp_m = pos(value)?,
+            "h_over_dp" => self.h_over_dp = pos(value)?,
+            "t_end_s" => self.t_end_s = pos(value)?,
+            "output_every_s" => self.output_every_s = pos(value)?,
+            "kernel" => {
+                self.kernel = [
+                    KernelKind::WendlandC2,
+                    KernelKind::CubicSpline,
+                    KernelKind::CubicSplineTc,
+                    KernelKind::Vaughan,
+                ][choice(value, &["wendland-c2", "cubic-spline", "cubic-spline-tc", "vaughan"])?]
+            }
+            "integrator" => {
+                self.integrator = [IntegratorKind::Symplectic, IntegratorKind::PredictorCorrector]
+                    [choice(value, &["symplectic", "predictor-corrector"])?]
+            }
+            "boundary" => {
+                self.boundary = [
+                    BoundaryKind::Dynamic,
+                    BoundaryKind::GhostLj,
+                    BoundaryKind::NormalTangential,
+                ][choice(value, &["dynamic", "ghost-lj", "normal-tangential"])?]
+            }
+            "viscosity" => {
+                // a number is the artificial viscosity's alpha; otherwise a model name
+                if let Ok(a) = value.trim().parse::<f64>() {
+                    self.viscosity = ViscosityKind::Artificial;
+                    self.alpha = nonneg(&a.to_string())?;
+                } else {
+                    self.viscosity = [ViscosityKind::Artificial, ViscosityKind::LaminarSps]
+                        [choice(value, &["artificial", "laminar-sps"])?]
+                }
+            }
+            "alpha" => self.alpha = nonneg(value)?,
+            "nu_m2_s" => self.nu_m2_s = nonneg(value)?,
+            "density_diffusion" => {
+                self.density_diffusion = [
+                    DensityDiffusion::None,
+                    DensityDiffusion::MolteniColagrossi,
+                    DensityDiffusion::Fourtakas,
+                ][choice(value, &["none", "molteni-colagrossi", "fourtakas"])?]
+            }
+            "delta" => self.delta = nonneg(value)?,
+            "xsph" | "xsph_eps" => self.xsph_eps = nonneg(value)?,
+            "shepard_every" => self.shepard_every = int(value)? as u32,
+            "rho0_kg_m3" => self.rho0_kg_m3 = pos(value)?,
+            "mach" => self.mach = pos(value)?,
+            "c0_m_s" => self.c0_m_s = Some(pos(value)?),
+            "cfl" => {
+                let c = pos(value)?;
+                if c > 1.0 {
+                    return Err(SphError::invalid(key, format!("expected 0 < cfl <= 1, got {c}")));
+                }
+                self.cfl = c
+            }
+            "gravity_m_s2" => self.gravity_m_s2 = [0.0, -nonneg(value)?],
+            "threads" => self.threads = int(value)? as usize,
+            "settling_steps" => self.settling_steps = int(value)? as u32,
+            "settling_reset_every" => self.settling_reset_every = (int(value)? as u32).max(1),
+            "lj_strength_m2_s2" => self.lj_strength_m2_s2 = nonneg(value)?,
+            "nt_beta" => self.nt_beta = nonneg(value)?,
+            "max_steps" => self.max_steps = int(value)?,
+            _ => return Ok(false),
+        }
+        Ok(true)
+    }
+}

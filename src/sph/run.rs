@@ -1,0 +1,190 @@
+//! The run driver: steps a [`Case`] to its end time, writing outputs on a schedule
+//! (frames, energy.csv, diagnostics.csv, the case's diagnostic file, a checkpoint), with an
+//! optional progress bar. On divergence it writes the last good frame and a report.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use super::cases::Case;
+use super::checkpoint::{self, RunState};
+use super::diagnostics::diagnostics;
+use super::energy::{energy, EnergyRow};
+use super::{vtk, SphError};
+
+/// How to run.
+#[derive(Debug, Clone, Default)]
+pub struct RunOptions {
+    /// Output directory; `None` writes nothing (benchmarks).
+    pub out_dir: Option<PathBuf>,
+    /// Show a progress bar on stderr.
+    pub progress: bool,
+}
+
+/// What a run reports.
+#[derive(Debug, Clone, Default)]
+pub struct RunSummary {
+    /// Fluid particles.
+    pub particles: usize,
+    /// Boundary particles.
+    pub boundary_particles: usize,
+    /// Steps taken in this invocation.
+    pub steps: u64,
+    /// Wall-clock time of the stepping, s.
+    pub wall_s: f64,
+    /// Fluid particles times steps per wall-clock second.
+    pub particle_steps_per_s: f64,
+    /// Final simulated time, s.
+    pub t_s: f64,
+    /// Accumulated outputs (also what was written).
+    pub state: RunState,
+    /// The case's scalars.
+    pub scalars: serde_json::Map<String, serde_json::Value>,
+}
+
+fn csv_text(header: &str, rows: impl Iterator<Item = Vec<f64>>) -> String {
+    let mut s = String::from(header);
+    s.push('\n');
+    for r in rows {
+        let line: Vec<String> = r.iter().map(|v| format!("{v:e}")).collect();
+        let _ = writeln!(s, "{}", line.join(","));
+    }
+    s
+}
+
+/// Record one output (tables, and files when `out` is set).
+fn output(case: &Case, rs: &mut RunState, out: Option<&Path>) -> Result<(), SphError> {
+    let w = &case.world;
+    rs.energy.push(energy(w).values());
+    let d = diagnostics(w);
+    rs.diag.push([
+        w.t_s,
+        d.clustering_fraction,
+        d.rho_min_kg_m3,
+        d.rho_max_kg_m3,
+        d.penetrated as f64,
+    ]);
+    if let Some(r) = case.observe() {
+        rs.probe.push(r);
+    }
+    if let Some(dir) = out {
+        vtk::write_frame(&dir.join("frames").join(format!("frame_{:05}.vtk", rs.n_out)), w)?;
+        write_tables(case, rs, dir)?;
+        checkpoint::write(&dir.join("checkpoint.bin"), &case.name, &case.overrides, w, rs)?;
+    }
+    rs.n_out += 1;
+    Ok(())
+}
+
+fn write_tables(case: &Case, rs: &RunState, dir: &Path) -> Result<(), SphError> {
+    crate::output::write_atomic(
+        dir.join("energy.csv"),
+        csv_text(EnergyRow::HEADER, rs.energy.iter().map(|r| r.to_vec())).as_bytes(),
+    )?;
+    crate::output::write_atomic(
+        dir.join("diagnostics.csv"),
+        csv_text(
+            "t_s,clustering_fraction,rho_min_kg_m3,rho_max_kg_m3,penetrated",
+            rs.diag.iter().map(|r| r.to_vec()),
+        )
+        .as_bytes(),
+    )?;
+    if let Some((name, header)) = case.diag_file() {
+        crate::output::write_atomic(
+            dir.join(name),
+            csv_text(header, rs.probe.iter().map(|r| r.to_vec())).as_bytes(),
+        )?;
+    }
+    Ok(())
+}
+
+/// Run `case` to `params.t_end_s` (or `max_steps`), continuing from `resume` when given.
+pub fn run(case: &mut Case, opts: &RunOptions, resume: Option<RunState>) -> Result<RunSummary, SphError> {
+    let out = opts.out_dir.as_deref();
+    let mut rs = resume.unwrap_or_default();
+    let every = case.world.params.output_every_s;
+    let t_end = case.world.params.t_end_s;
+    let max_steps = case.world.params.max_steps;
+    if rs.n_out == 0 {
+        output(case, &mut rs, out)?;
+    }
+    let bar = if opts.progress {
+        let b = indicatif::ProgressBar::with_draw_target(
+            Some(1000),
+            indicatif::ProgressDrawTarget::stderr(),
+        );
+        b.set_style(
+            indicatif::ProgressStyle::with_template("{bar:30} t = {msg} ETA {eta}")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        Some(b)
+    } else {
+        None
+    };
+    let n = case.world.n_fluid();
+    let start = Instant::now();
+    let mut steps = 0u64;
+    while case.world.t_s < t_end && (max_steps == 0 || steps < max_steps) {
+        if let Err(e) = case.world.step() {
+            if let Some(dir) = out {
+                // the world holds the last good state
+                let _ = vtk::write_frame(&dir.join("frames").join("last_good.vtk"), &case.world);
+                let _ = crate::output::write_atomic(dir.join("divergence.txt"), format!("{e}\n").as_bytes());
+            }
+            if let Some(b) = &bar {
+                b.abandon();
+            }
+            return Err(e);
+        }
+        steps += 1;
+        if case.world.t_s >= every * rs.n_out as f64 {
+            output(case, &mut rs, out)?;
+        }
+        if let Some(b) = &bar
+            && steps % 20 == 0
+        {
+            let el = start.elapsed().as_secs_f64();
+            b.set_position(((case.world.t_s / t_end) * 1000.0) as u64);
+            b.set_message(format!(
+                "{:.4} s of {:.4} s, {:.0} steps/s",
+                case.world.t_s,
+                t_end,
+                steps as f64 / el.max(1e-9)
+            ));
+        }
+    }
+    let wall = start.elapsed().as_secs_f64();
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    // a final output at the end time unless the last step just wrote one
+    let last_t = rs.energy.last().map(|r| r[0]).unwrap_or(f64::NAN);
+    if last_t != case.world.t_s {
+        output(case, &mut rs, out)?;
+    }
+    let scalars = case.scalars(&rs.probe);
+    Ok(RunSummary {
+        particles: n,
+        boundary_particles: case.world.bound.len(),
+        steps,
+        wall_s: wall,
+        particle_steps_per_s: if wall > 0.0 {
+            n as f64 * steps as f64 / wall
+        } else {
+            0.0
+        },
+        t_s: case.world.t_s,
+        state: rs,
+        scalars,
+    })
+}
+
+/// Rebuild the case of a checkpoint (with `extra` overrides after the stored ones) and load
+/// its state.
+pub fn resume_case(path: &Path, extra: &[(String, String)]) -> Result<(Case, RunState), SphError> {
+    let (name, mut overrides, bytes) = checkpoint::read_header(path)?;
+    overrides.extend_from_slice(extra);
+    let mut case = super::cases::build_case(&name, &overrides)?;
+    let rs = checkpoint::restore(path, &bytes, &mut case.world)?;
+    Ok((case, rs))
+}

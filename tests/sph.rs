@@ -1,0 +1,402 @@
+//! Issue 5: the SPH core. Verification against theory and published data; slow runs at the
+//! study's resolution are `#[ignore]` (`cargo test --release -- --ignored sph`).
+
+use std::path::Path;
+
+use surfbreak::sph::cases::MARTIN_MOYCE_SQUARE;
+use surfbreak::sph::diagnostics::{diagnostics, momentum};
+use surfbreak::sph::energy::energy;
+use surfbreak::sph::{build_case, run, Case, RunOptions, SphWorld};
+
+use crate::util;
+
+fn sets(kv: &[(&str, &str)]) -> Vec<(String, String)> {
+    kv.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect()
+}
+
+fn case(name: &str, kv: &[(&str, &str)]) -> Case {
+    build_case(name, &sets(kv)).expect("case builds")
+}
+
+/// Exact elliptic-drop ODE (REFERENCES.md 2, BRIEF eq. 22) by classical RK4 with 1e-7 s steps
+/// (error ~ (dt A)^4 ~ 1e-20, far below the 0.5 % test): returns the semi-major axis b(t), m.
+fn drop_exact(t_end: f64) -> f64 {
+    let f = |y: [f64; 3]| {
+        let (aa, a, b) = (y[0], y[1], y[2]);
+        [aa * aa * (a * a - b * b) / (a * a + b * b), -aa * a, aa * b]
+    };
+    let n = (t_end / 1e-7).ceil() as usize;
+    let h = t_end / n as f64;
+    let mut y = [100.0, 1.0, 1.0];
+    for _ in 0..n {
+        let k1 = f(y);
+        let k2 = f([0, 1, 2].map(|i| y[i] + 0.5 * h * k1[i]));
+        let k3 = f([0, 1, 2].map(|i| y[i] + 0.5 * h * k2[i]));
+        let k4 = f([0, 1, 2].map(|i| y[i] + h * k3[i]));
+        y = [0, 1, 2].map(|i| y[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]));
+    }
+    y[2]
+}
+
+#[test]
+fn issue_5_exact_drop_ode_matches_references_table() {
+    // REFERENCES.md 2 table (solve_ivp, rtol 1e-12): b = 1.083103 at 0.8 ms, 1.218285 at 2 ms,
+    // 1.999302 at 8 ms; our RK4 must agree to the 7 digits printed.
+    for (t, b) in [(0.0008, 1.083103), (0.002, 1.218285), (0.008, 1.999302)] {
+        assert!((drop_exact(t) - b).abs() < 2e-6, "t={t}: {}", drop_exact(t));
+    }
+}
+
+#[test]
+fn issue_5_elliptic_drop_axis_momentum_energy() {
+    // the study's resolution: 1884 particles (dp = sqrt(pi/1884)), c0 = 1400 m/s, no viscosity
+    let mut c = case("elliptic-drop", &[]);
+    let n = c.world.n_fluid();
+    assert!((1850..=1920).contains(&n), "{n} particles, study used 1884");
+    let e0 = energy(&c.world);
+    let m = c.world.consts.mass;
+    let scale_p: f64 = c.world.fluid.u.iter().zip(&c.world.fluid.w).map(|(u, w)| m * (u * u + w * w).sqrt()).sum();
+    let summary = run(&mut c, &RunOptions::default(), None).expect("drop runs");
+    let rows = &summary.state.probe;
+    let last = rows.last().unwrap();
+    assert!(last[0] >= 0.008 && last[0] < 0.00801);
+    // semi-major axis within 0.5 % of the exact ODE at every output and at 8 ms
+    let mut worst: f64 = 0.0;
+    for r in rows {
+        let err = (r[1] - drop_exact(r[0])).abs() / drop_exact(r[0]);
+        worst = worst.max(err);
+    }
+    eprintln!("elliptic drop: b(8 ms) = {:.6} (exact {:.6}), worst error {:.3e}", last[1], drop_exact(last[0]), worst);
+    assert!(worst < 0.005, "semi-major axis off by {worst}");
+    // momentum: pair forces are exactly antisymmetric, so only rounding is left
+    let (p, l) = momentum(&c.world);
+    let scale_l: f64 = (0..n)
+        .map(|i| {
+            let f = &c.world.fluid;
+            m * (f.x[i].hypot(f.z[i])) * (f.u[i].hypot(f.w[i]))
+        })
+        .sum();
+    eprintln!("momentum: |p|/sum m|v| = {:.3e}, |L|/sum m|r||v| = {:.3e}", p[0].hypot(p[1]) / scale_p, l.abs() / scale_l);
+    assert!(p[0].hypot(p[1]) / scale_p < 1e-10);
+    assert!(l.abs() / scale_l < 1e-10);
+    // energy: total (kinetic + compressive + dissipated by density diffusion) drifts < 0.5 %
+    let e1 = energy(&c.world);
+    let drift = (e1.total_j - e0.total_j).abs() / e0.total_j;
+    eprintln!("energy drift {drift:.3e} (kinetic {:.6e} -> {:.6e} J/m)", e0.kinetic_j, e1.kinetic_j);
+    assert!(drift < 0.005, "energy drift {drift}");
+}
+
+fn hydrostatic_check(c: &mut Case) {
+    let eta = match c.probe {
+        surfbreak::sph::cases::Probe::Hydrostatic { eta_m, .. } => eta_m,
+        _ => unreachable!(),
+    };
+    let e_start = energy(&c.world);
+    let s = run(c, &RunOptions::default(), None).expect("runs");
+    let w = &c.world;
+    let err = surfbreak::sph::cases::hydrostatic_pressure_error(w, eta);
+    let d = diagnostics(w);
+    let ke: Vec<f64> = s.state.energy.iter().map(|r| r[1]).collect();
+    eprintln!(
+        "hydrostatic: t = {:.3} s, pressure error {:.4}, penetrated {}, KE first/max/last {:.3e}/{:.3e}/{:.3e} J/m, E_start {:.6e}",
+        w.t_s,
+        err,
+        d.penetrated,
+        ke[1],
+        ke.iter().cloned().fold(0.0, f64::max),
+        ke[ke.len() - 1],
+        e_start.total_j
+    );
+    assert!(err < 0.02, "pressure error {err}");
+    assert_eq!(d.penetrated, 0);
+    // kinetic energy decaying: the last quarter's mean below the first quarter's
+    let q = ke.len() / 4;
+    let first: f64 = ke[1..=q].iter().sum::<f64>() / q as f64;
+    let lastq: f64 = ke[ke.len() - q..].iter().sum::<f64>() / q as f64;
+    assert!(lastq < first, "kinetic energy not decaying: {first} -> {lastq}");
+}
+
+#[test]
+fn issue_5_hydrostatic_tank_short() {
+    // coarse and short for the default suite: dp = 0.05 m in a 1 m x 0.5 m tank for 0.5 s
+    let mut c = case("hydrostatic", &[("dp_m", "0.05"), ("t_end_s", "0.5"), ("output_every_s", "0.02")]);
+    hydrostatic_check(&mut c);
+}
+
+#[test]
+#[ignore]
+fn issue_5_hydrostatic_tank_2s() {
+    let mut c = case("hydrostatic", &[]);
+    hydrostatic_check(&mut c);
+}
+
+#[test]
+fn issue_5_fourtakas_diffusion_vanishes_in_hydrostatic_column() {
+    // REFERENCES.md 5.5 unit test: at rest under gravity the Fourtakas term gives D ~ 0, the
+    // Molteni-Colagrossi term does not.
+    let rate = |kind: &str| {
+        let mut c = case("hydrostatic", &[("dp_m", "0.05"), ("density_diffusion", kind), ("alpha", "0")]);
+        c.world.eval();
+        let w = &c.world;
+        // interior fluid particles only (away from walls and surface)
+        let mut m: f64 = 0.0;
+        for i in 0..w.fluid.len() {
+            let (x, z) = (w.fluid.x[i], w.fluid.z[i]);
+            if x > 0.2 && x < 0.8 && z > 0.15 && z < 0.35 {
+                m = m.max(w.fluid.drho[i].abs());
+            }
+        }
+        m
+    };
+    let f = rate("fourtakas");
+    let mc = rate("molteni-colagrossi");
+    let none = rate("none");
+    eprintln!("max |drho/dt| interior: fourtakas {f:.3e}, molteni {mc:.3e}, none {none:.3e}");
+    assert!(mc > 100.0 * f.max(1e-12), "molteni {mc} vs fourtakas {f}");
+    assert!(f < 1e-6 * 1000.0, "fourtakas not ~0: {f}");
+}
+
+#[test]
+fn issue_5_diffusion_lowers_a_lone_overdense_particle() {
+    let mut c = case("elliptic-drop", &[("c0_m_s", "1400"), ("a0_per_s", "0.001")]);
+    let w = &mut c.world;
+    // the particle nearest the centre
+    let i = (0..w.fluid.len())
+        .min_by(|&a, &b| w.fluid.x[a].hypot(w.fluid.z[a]).total_cmp(&w.fluid.x[b].hypot(w.fluid.z[b])))
+        .unwrap();
+    for k in 0..w.fluid.len() {
+        w.fluid.u[k] = 0.0;
+        w.fluid.w[k] = 0.0;
+        w.fluid.rho[k] = 1000.0;
+    }
+    w.fluid.rho[i] = 1010.0;
+    w.eval();
+    assert!(w.fluid.drho[i] < 0.0, "D_a = {}", w.fluid.drho[i]);
+}
+
+fn dambreak_front(c: &mut Case) -> Vec<(f64, f64)> {
+    let a = 0.05715;
+    let g = 9.81f64;
+    let s = run(c, &RunOptions::default(), None).expect("dam break runs");
+    let worst_cluster = s.state.diag.iter().map(|r| r[1]).fold(0.0, f64::max);
+    eprintln!("dam break: worst clustering fraction {worst_cluster:.2e}");
+    assert!(worst_cluster < 0.01, "clustering {worst_cluster}");
+    s.state.probe.iter().map(|r| (r[0] * (g / a).sqrt(), r[1] / a)).collect()
+}
+
+/// Martin and Moyce's Z at T by linear interpolation of their table.
+fn mm_z(t: f64) -> Option<f64> {
+    MARTIN_MOYCE_SQUARE
+        .windows(2)
+        .find(|w| w[0].0 <= t && t <= w[1].0)
+        .map(|w| w[0].1 + (w[1].1 - w[0].1) * (t - w[0].0) / (w[1].0 - w[0].0))
+}
+
+#[test]
+#[ignore]
+fn issue_5_dambreak_front_martin_moyce() {
+    // the study's resolution (54 x 54 = 2916 particles), to T = 3.2.
+    // Reference: Martin & Moyce (1952) square column as reproduced by jax-sph
+    // validation/ref/dambreak_data.py and TrixiParticles.jl exp_surge_front.csv (REFERENCES.md 1.2).
+    // Tolerance: REFERENCES.md 1 notes published solvers agree with these data to 5-10 % in Z
+    // (finite gate-removal time, front definition); we require 10 % for 1 <= T <= 3.
+    let mut c = case("dambreak", &[]);
+    let rows = dambreak_front(&mut c);
+    let mut worst: f64 = 0.0;
+    for &(t, z) in &rows {
+        if (1.0..=3.0).contains(&t) {
+            let zr = mm_z(t).unwrap();
+            eprintln!("T = {t:.3}: Z = {z:.3} (Martin-Moyce {zr:.3})");
+            worst = worst.max((z - zr).abs() / zr);
+        }
+    }
+    eprintln!("dam break worst relative front error {worst:.3}");
+    assert!(worst < 0.10);
+}
+
+#[test]
+fn issue_5_dambreak_coarse_front() {
+    // 20 x 20 particles to T = 2: a smoke check of the whole chain with a looser 15 % band
+    // (at this resolution the column is only 20 particles high).
+    let a = 0.05715f64;
+    let t_end = 2.0 * (a / 9.81).sqrt();
+    let mut c = case("dambreak", &[("dp_m", &format!("{}", a / 20.0)), ("t_end_s", &format!("{t_end}"))]);
+    let rows = dambreak_front(&mut c);
+    for &(t, z) in &rows {
+        if (1.0..=2.0).contains(&t) {
+            let zr = mm_z(t).unwrap();
+            assert!((z - zr).abs() / zr < 0.15, "T = {t}: Z = {z} vs {zr}");
+        }
+    }
+}
+
+fn seiche_period(kv: &[(&str, &str)]) -> (f64, f64) {
+    let mut c = case("seiche", kv);
+    let s = run(&mut c, &RunOptions::default(), None).expect("seiche runs");
+    let p = s.scalars["period_s"].as_f64().expect("a period");
+    let lin = s.scalars["linear_period_s"].as_f64().unwrap();
+    (p, lin)
+}
+
+#[test]
+#[ignore]
+fn issue_5_seiche_period() {
+    // L = 2 m, h = 0.5 m: T = 1.97652 s from full linear dispersion (REFERENCES.md 7 table)
+    let (p, lin) = seiche_period(&[]);
+    eprintln!("seiche period {p:.4} s vs linear {lin:.5} s");
+    assert!((lin - 1.97652).abs() < 1e-4);
+    assert!((p - lin).abs() / lin < 0.02, "period {p} vs {lin}");
+}
+
+fn frames_equal(a: &Path, b: &Path) {
+    let fa = std::fs::read_to_string(a).unwrap();
+    let fb = std::fs::read_to_string(b).unwrap();
+    assert!(fa == fb, "{} and {} differ", a.display(), b.display());
+}
+
+#[test]
+fn issue_5_resume_is_bit_for_bit() {
+    let a = 0.05715f64;
+    let dp = format!("{}", a / 12.0);
+    let dir = util::temp_dir("sph-resume");
+    let full = dir.join("full");
+    let half = dir.join("half");
+    let base = ["sph", "--case", "dambreak", "--set", &format!("dp_m={dp}"), "--set", "output_every_s=0.01"];
+    let mut args: Vec<&str> = base.to_vec();
+    let o = util::run(&[&args[..], &["--set", "t_end_s=0.06", "--out", full.to_str().unwrap()]].concat());
+    assert!(o.status.success(), "{}", util::stderr(&o));
+    args = base.to_vec();
+    let o = util::run(&[&args[..], &["--set", "t_end_s=0.03", "--out", half.to_str().unwrap()]].concat());
+    assert!(o.status.success(), "{}", util::stderr(&o));
+    let ck = half.join("checkpoint.bin");
+    let o = util::run(&[
+        "sph",
+        "--resume",
+        ck.to_str().unwrap(),
+        "--set",
+        "t_end_s=0.06",
+        "--out",
+        half.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", util::stderr(&o));
+    // every frame and every table identical (VTK numbers are shortest round-trip decimals)
+    let frames: Vec<_> = std::fs::read_dir(full.join("frames")).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert!(frames.len() >= 7);
+    for f in &frames {
+        frames_equal(&full.join("frames").join(f), &half.join("frames").join(f));
+    }
+    for t in ["energy.csv", "front.csv", "diagnostics.csv"] {
+        frames_equal(&full.join(t), &half.join(t));
+    }
+}
+
+fn state_bits(w: &SphWorld) -> Vec<u64> {
+    let f = &w.fluid;
+    let mut order: Vec<usize> = (0..f.len()).collect();
+    order.sort_by_key(|&i| f.id[i]);
+    order
+        .iter()
+        .flat_map(|&i| [f.x[i], f.z[i], f.u[i], f.w[i], f.rho[i]].map(f64::to_bits))
+        .collect()
+}
+
+#[test]
+fn issue_5_same_numbers_for_any_thread_count() {
+    let a = 0.05715f64;
+    let dp = format!("{}", a / 30.0);
+    let mut out = Vec::new();
+    for threads in ["1", "2", "3"] {
+        let mut c = case("dambreak", &[("dp_m", &dp), ("threads", threads)]);
+        for _ in 0..60 {
+            c.world.step().unwrap();
+        }
+        out.push(state_bits(&c.world));
+    }
+    assert!(out[0] == out[1] && out[1] == out[2]);
+}
+
+#[test]
+fn issue_5_every_option_runs() {
+    // each of the study's alternatives runs a few steps of a small dam break and stays sane
+    let a = 0.05715f64;
+    let dp = format!("{}", a / 12.0);
+    for (k, v) in [
+        ("kernel", "cubic-spline"),
+        ("kernel", "cubic-spline-tc"),
+        ("kernel", "vaughan"),
+        ("integrator", "predictor-corrector"),
+        ("boundary", "ghost-lj"),
+        ("boundary", "normal-tangential"),
+        ("viscosity", "laminar-sps"),
+        ("xsph", "0.5"),
+        ("shepard_every", "10"),
+        ("settling_steps", "20"),
+        ("density_diffusion", "molteni-colagrossi"),
+    ] {
+        let mut c = case("dambreak", &[("dp_m", &dp), (k, v), ("t_end_s", "0.03")]);
+        let s = run(&mut c, &RunOptions::default(), None).unwrap_or_else(|e| panic!("{k}={v}: {e}"));
+        assert!(s.steps > 10, "{k}={v}");
+        let front = s.state.probe.last().unwrap()[1];
+        assert!(front > a && front < 3.0 * a, "{k}={v}: front {front}");
+    }
+}
+
+#[test]
+fn issue_5_cli_json_unknown_key_and_divergence() {
+    let a = 0.05715f64;
+    let dp = format!("dp_m={}", a / 10.0);
+    let o = util::run(&["sph", "--case", "dambreak", "--set", &dp, "--bench", "--set", "max_steps=20", "--json"]);
+    assert!(o.status.success(), "{}", util::stderr(&o));
+    let j = util::json(&o);
+    for k in ["particles", "steps", "wall_s", "particle_steps_per_s"] {
+        assert!(j.get(k).is_some(), "missing {k}");
+    }
+    assert_eq!(j["particles"], 100);
+    assert_eq!(j["steps"], 20);
+    let o = util::run(&["sph", "--case", "dambreak", "--set", "bogus_key=3"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(util::stderr(&o).contains("bogus_key"), "{}", util::stderr(&o));
+    let o = util::run(&["sph", "--case", "dambreak", "--set", "kernel=gauss"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(util::stderr(&o).contains("kernel"));
+    // a far too small speed of sound: density leaves the EOS's range -> exit 1 with a report
+    let dir = util::temp_dir("sph-diverge");
+    let o = util::run(&["sph", "--case", "dambreak", "--set", &dp, "--set", "c0_m_s=0.3", "--out", dir.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1), "{}", util::stderr(&o));
+    let err = util::stderr(&o);
+    assert!(err.contains("diverged") && err.contains("fluid"), "{err}");
+    assert!(dir.join("frames/last_good.vtk").exists());
+    assert!(dir.join("divergence.txt").exists());
+}
+
+#[test]
+fn issue_5_vtk_frame_format() {
+    let a = 0.05715f64;
+    let dir = util::temp_dir("sph-vtk");
+    let o = util::run(&[
+        "sph",
+        "--case",
+        "dambreak",
+        "--set",
+        &format!("dp_m={}", a / 8.0),
+        "--set",
+        "t_end_s=0.01",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", util::stderr(&o));
+    let t = std::fs::read_to_string(dir.join("frames/frame_00000.vtk")).unwrap();
+    let lines: Vec<&str> = t.lines().collect();
+    assert!(lines[1].starts_with("surfbreak sph frame t_s=") && lines[1].contains(" dp_m=") && lines[1].contains(" h_m="));
+    assert_eq!(lines[2], "ASCII");
+    assert_eq!(lines[3], "DATASET POLYDATA");
+    let n: usize = lines[4].split_whitespace().nth(1).unwrap().parse().unwrap();
+    assert!(lines[5].split_whitespace().nth(1) == Some("0"));
+    for key in ["SCALARS kind int 1", "SCALARS id int 1", "SCALARS density_kg_m3 double 1", "SCALARS pressure_pa double 1", "VECTORS velocity_m_s double"] {
+        assert!(t.contains(key), "missing {key}");
+    }
+    assert!(t.contains(&format!("VERTICES {n} {}", 2 * n)));
+    let e = std::fs::read_to_string(dir.join("energy.csv")).unwrap();
+    assert!(e.starts_with("t_s,kinetic_j,gravitational_j,compressive_j,dissipated_j,boundary_j,total_j\n"));
+    assert!(std::fs::read_to_string(dir.join("front.csv")).unwrap().starts_with("t_s,front_m\n"));
+}
