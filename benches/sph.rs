@@ -2,7 +2,7 @@
 //! 10k / 50k / 200k fluid particles on 1 and 2 threads, full steps of the default scheme.
 //! Run: `cargo bench --bench sph`.
 
-use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use surfbreak::sph::build_case;
 
 fn dambreak(n: usize, threads: usize) -> surfbreak::sph::Case {

@@ -81,7 +81,8 @@ fn read_case_file(path: &PathBuf) -> Result<(String, Vec<(String, String)>), Cli
             }
         }
     }
-    let name = name.ok_or_else(|| CliError::input(format!("{}: missing `case = \"NAME\"`", path.display())))?;
+    let name = name
+        .ok_or_else(|| CliError::input(format!("{}: missing `case = \"NAME\"`", path.display())))?;
     Ok((name, sets))
 }
 
@@ -95,8 +96,12 @@ pub fn run(args: SphArgs) -> Result<(), CliError> {
         let (name, mut sets) = match (&args.case_file, &args.case) {
             (Some(f), None) => read_case_file(f)?,
             (None, Some(c)) => (c.clone(), Vec::new()),
-            (Some(_), Some(_)) => return Err(CliError::input("give either CASE.toml or --case, not both")),
-            (None, None) => return Err(CliError::input("sph: give --case NAME or a CASE.toml file")),
+            (Some(_), Some(_)) => {
+                return Err(CliError::input("give either CASE.toml or --case, not both"));
+            }
+            (None, None) => {
+                return Err(CliError::input("sph: give --case NAME or a CASE.toml file"));
+            }
         };
         sets.extend(cli_sets);
         if args.bench && !sets.iter().any(|(k, _)| k == "max_steps") {
@@ -108,7 +113,11 @@ pub fn run(args: SphArgs) -> Result<(), CliError> {
     let out = if args.bench {
         None
     } else {
-        Some(args.out.clone().unwrap_or_else(|| PathBuf::from("out").join(&case.name)))
+        Some(
+            args.out
+                .clone()
+                .unwrap_or_else(|| PathBuf::from("out").join(&case.name)),
+        )
     };
     let opts = RunOptions {
         out_dir: out.clone(),
@@ -119,10 +128,16 @@ pub fn run(args: SphArgs) -> Result<(), CliError> {
         let mut m = serde_json::Map::new();
         m.insert("case".into(), case.name.clone().into());
         m.insert("particles".into(), summary.particles.into());
-        m.insert("boundary_particles".into(), summary.boundary_particles.into());
+        m.insert(
+            "boundary_particles".into(),
+            summary.boundary_particles.into(),
+        );
         m.insert("steps".into(), summary.steps.into());
         m.insert("wall_s".into(), summary.wall_s.into());
-        m.insert("particle_steps_per_s".into(), summary.particle_steps_per_s.into());
+        m.insert(
+            "particle_steps_per_s".into(),
+            summary.particle_steps_per_s.into(),
+        );
         m.insert("t_s".into(), summary.t_s.into());
         m.insert("dp_m".into(), case.world.params.dp_m.into());
         m.insert("c0_m_s".into(), case.world.consts.eos.c0.into());
@@ -140,7 +155,8 @@ pub fn run(args: SphArgs) -> Result<(), CliError> {
             summary.t_s,
             summary.wall_s,
             summary.particle_steps_per_s,
-            out.map(|o| format!(", output in {}", o.display())).unwrap_or_default()
+            out.map(|o| format!(", output in {}", o.display()))
+                .unwrap_or_default()
         );
         for (k, v) in summary.scalars {
             eprintln!("  {k} = {v}");

@@ -68,7 +68,12 @@ impl SampledPath {
         if n < 2 || t < self.t_s[0] || t >= self.t_s[n - 1] {
             return None;
         }
-        Some(self.t_s.partition_point(|&s| s <= t).saturating_sub(1).min(n - 2))
+        Some(
+            self.t_s
+                .partition_point(|&s| s <= t)
+                .saturating_sub(1)
+                .min(n - 2),
+        )
     }
 }
 

@@ -99,8 +99,11 @@ pub fn encode(case: &str, overrides: &[(String, String)], w: &SphWorld, rs: &Run
     buf
 }
 
-/// The case name and overrides stored in a checkpoint.
-pub fn read_header(path: &Path) -> Result<(String, Vec<(String, String)>, Vec<u8>), SphError> {
+/// A checkpoint's case name, its overrides and the file's bytes.
+pub type CheckpointHeader = (String, Vec<(String, String)>, Vec<u8>);
+
+/// Read a checkpoint: the case name and overrides stored in it, and its bytes.
+pub fn read_header(path: &Path) -> Result<CheckpointHeader, SphError> {
     let bad = |m: &str| SphError::Checkpoint {
         path: path.display().to_string(),
         message: m.to_string(),
@@ -110,7 +113,9 @@ pub fn read_header(path: &Path) -> Result<(String, Vec<(String, String)>, Vec<u8
         return Err(bad("not a surfbreak SPH checkpoint (wrong magic)"));
     }
     let n = u64::from_le_bytes(bytes[16..24].try_into().unwrap()) as usize;
-    let json = bytes.get(24..24 + n).ok_or_else(|| bad("truncated header"))?;
+    let json = bytes
+        .get(24..24 + n)
+        .ok_or_else(|| bad("truncated header"))?;
     let hdr: Header = serde_json::from_slice(json).map_err(|e| bad(&e.to_string()))?;
     Ok((hdr.case, hdr.overrides, bytes))
 }
@@ -125,13 +130,21 @@ impl Reader<'_> {
         let end = self.pos.checked_add(n.checked_mul(8)?)?;
         let s = self.b.get(self.pos..end)?;
         self.pos = end;
-        Some(s.chunks_exact(8).map(|c| f64::from_bits(u64::from_le_bytes(c.try_into().unwrap()))).collect())
+        Some(
+            s.chunks_exact(8)
+                .map(|c| f64::from_bits(u64::from_le_bytes(c.try_into().unwrap())))
+                .collect(),
+        )
     }
     fn u32s(&mut self, n: usize) -> Option<Vec<u32>> {
         let end = self.pos.checked_add(n.checked_mul(4)?)?;
         let s = self.b.get(self.pos..end)?;
         self.pos = end;
-        Some(s.chunks_exact(4).map(|c| u32::from_le_bytes(c.try_into().unwrap())).collect())
+        Some(
+            s.chunks_exact(4)
+                .map(|c| u32::from_le_bytes(c.try_into().unwrap()))
+                .collect(),
+        )
     }
 }
 
@@ -143,7 +156,8 @@ pub fn restore(path: &Path, bytes: &[u8], w: &mut SphWorld) -> Result<RunState, 
         message: m.to_string(),
     };
     let n = u64::from_le_bytes(bytes[16..24].try_into().unwrap()) as usize;
-    let hdr: Header = serde_json::from_slice(&bytes[24..24 + n]).map_err(|e| bad(&e.to_string()))?;
+    let hdr: Header =
+        serde_json::from_slice(&bytes[24..24 + n]).map_err(|e| bad(&e.to_string()))?;
     if hdr.n_fluid != w.fluid.len() || hdr.n_bound != w.bound.len() {
         return Err(bad(&format!(
             "particle counts {} fluid / {} boundary do not match the case ({} / {}): was dp_m changed?",
@@ -153,7 +167,10 @@ pub fn restore(path: &Path, bytes: &[u8], w: &mut SphWorld) -> Result<RunState, 
             w.bound.len()
         )));
     }
-    let mut r = Reader { b: bytes, pos: 24 + n };
+    let mut r = Reader {
+        b: bytes,
+        pos: 24 + n,
+    };
     let short = || bad("truncated data");
     for (set, len) in [(&mut w.fluid, hdr.n_fluid), (&mut w.bound, hdr.n_bound)] {
         for v in [
@@ -205,7 +222,13 @@ pub fn restore(path: &Path, bytes: &[u8], w: &mut SphWorld) -> Result<RunState, 
 }
 
 /// Write a checkpoint atomically.
-pub fn write(path: &Path, case: &str, overrides: &[(String, String)], w: &SphWorld, rs: &RunState) -> Result<(), SphError> {
+pub fn write(
+    path: &Path,
+    case: &str,
+    overrides: &[(String, String)],
+    w: &SphWorld,
+    rs: &RunState,
+) -> Result<(), SphError> {
     crate::output::write_atomic(path, &encode(case, overrides, w, rs))?;
     Ok(())
 }

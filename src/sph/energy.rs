@@ -5,8 +5,8 @@
 //! particles' compressive energy for dynamic walls, the Lennard-Jones potential for ghost
 //! walls; 0 for normal/tangential walls, which have no potential), and their total.
 
-use super::params::BoundaryKind;
 use super::SphWorld;
+use super::params::BoundaryKind;
 
 /// One row of `energy.csv`, J per metre of width.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]

@@ -35,7 +35,9 @@ impl SphWorld {
             self.step += 1;
             self.t_s += dt;
             self.dt_s = dt;
-            if self.params.shepard_every > 0 && self.step % self.params.shepard_every as u64 == 0 {
+            if self.params.shepard_every > 0
+                && self.step.is_multiple_of(self.params.shepard_every as u64)
+            {
                 self.shepard();
             }
             self.check_state()
@@ -71,7 +73,7 @@ impl SphWorld {
         let c = &self.consts;
         let dt = cfl_step(self.params.cfl, c.h, c.eos.c0, s.a_max, s.sig_max, s.v_max);
         let pref = preferred_step(self.params.cfl, c.h, c.eos.c0);
-        if !(dt >= pref / 16.0) {
+        if dt.is_nan() || dt < pref / 16.0 {
             // name the particles with the largest accelerations
             let mut idx: Vec<usize> = (0..self.fluid.len()).collect();
             let a2 = |i: usize| self.fluid.ax[i].powi(2) + self.fluid.az[i].powi(2);
@@ -211,7 +213,7 @@ impl SphWorld {
     fn apply_settling(&mut self) {
         let p = &self.params;
         if (self.step as u32) < p.settling_steps {
-            let all = (self.step + 1) % p.settling_reset_every.max(1) as u64 == 0;
+            let all = (self.step + 1).is_multiple_of(p.settling_reset_every.max(1) as u64);
             let f = &mut self.fluid;
             f.u.iter_mut().for_each(|u| *u = 0.0);
             if all {

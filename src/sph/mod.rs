@@ -31,12 +31,12 @@ pub mod vtk;
 pub mod world;
 
 pub use boundary::{BoundaryMotion, SampledPath, Translation};
-pub use cases::{build_case, Case};
+pub use cases::{Case, build_case};
 pub use equations::Tait;
 pub use error::{DivergenceKind, ParticleState, SphError};
 pub use params::{
     BoundaryKind, DensityDiffusion, IntegratorKind, KernelKind, SphParams, ViscosityKind,
 };
 pub use particles::{ParticleKind, ParticleSet};
-pub use run::{run, RunOptions, RunSummary};
+pub use run::{RunOptions, RunSummary, run};
 pub use world::SphWorld;

@@ -27,7 +27,9 @@ impl CellGrid {
         let ncx = (((x_max - x_min) / support_m).floor() as usize).max(1);
         let ncz = (((z_max - z_min) / support_m).floor() as usize).max(1);
         // cells at least as large as the support: stretch to cover the domain exactly
-        let cell_m = ((x_max - x_min) / ncx as f64).max((z_max - z_min) / ncz as f64);
+        // (the 1e-9 keeps points on the upper edge inside)
+        let cell_m =
+            ((x_max - x_min) / ncx as f64).max((z_max - z_min) / ncz as f64) * (1.0 + 1e-9);
         Self {
             x_min,
             z_min,
@@ -139,7 +141,9 @@ mod tests {
         let mut set = ParticleSet::default();
         let mut s = 12345u64;
         let mut rnd = || {
-            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             (s >> 11) as f64 / (1u64 << 53) as f64
         };
         for i in 0..500 {

@@ -131,7 +131,7 @@ impl Default for SphParams {
     fn default() -> Self {
         Self {
             dp_m: 0.01,
-            h_over_dp: 1.3,
+            h_over_dp: 1.5,
             kernel: KernelKind::WendlandC2,
             integrator: IntegratorKind::Symplectic,
             boundary: BoundaryKind::Dynamic,
@@ -183,7 +183,10 @@ impl SphParams {
             if x > 0.0 {
                 Ok(x)
             } else {
-                Err(SphError::invalid(key, format!("expected a positive number, got {v}")))
+                Err(SphError::invalid(
+                    key,
+                    format!("expected a positive number, got {v}"),
+                ))
             }
         };
         let nonneg = |v: &str| -> Result<f64, SphError> {
@@ -191,17 +194,23 @@ impl SphParams {
             if x >= 0.0 {
                 Ok(x)
             } else {
-                Err(SphError::invalid(key, format!("expected a number >= 0, got {v}")))
+                Err(SphError::invalid(
+                    key,
+                    format!("expected a number >= 0, got {v}"),
+                ))
             }
         };
         let int = |v: &str| -> Result<u64, SphError> {
-            v.trim()
-                .parse::<u64>()
-                .map_err(|_| SphError::invalid(key, format!("expected a whole number >= 0, got {v:?}")))
+            v.trim().parse::<u64>().map_err(|_| {
+                SphError::invalid(key, format!("expected a whole number >= 0, got {v:?}"))
+            })
         };
         let choice = |v: &str, names: &[&str]| -> Result<usize, SphError> {
             names.iter().position(|n| *n == v.trim()).ok_or_else(|| {
-                SphError::invalid(key, format!("expected one of {}, got {v:?}", names.join(", ")))
+                SphError::invalid(
+                    key,
+                    format!("expected one of {}, got {v:?}", names.join(", ")),
+                )
             })
         };
         match key {
@@ -215,11 +224,16 @@ impl SphParams {
                     KernelKind::CubicSpline,
                     KernelKind::CubicSplineTc,
                     KernelKind::Vaughan,
-                ][choice(value, &["wendland-c2", "cubic-spline", "cubic-spline-tc", "vaughan"])?]
+                ][choice(
+                    value,
+                    &["wendland-c2", "cubic-spline", "cubic-spline-tc", "vaughan"],
+                )?]
             }
             "integrator" => {
-                self.integrator = [IntegratorKind::Symplectic, IntegratorKind::PredictorCorrector]
-                    [choice(value, &["symplectic", "predictor-corrector"])?]
+                self.integrator = [
+                    IntegratorKind::Symplectic,
+                    IntegratorKind::PredictorCorrector,
+                ][choice(value, &["symplectic", "predictor-corrector"])?]
             }
             "boundary" => {
                 self.boundary = [
@@ -256,7 +270,10 @@ impl SphParams {
             "cfl" => {
                 let c = pos(value)?;
                 if c > 1.0 {
-                    return Err(SphError::invalid(key, format!("expected 0 < cfl <= 1, got {c}")));
+                    return Err(SphError::invalid(
+                        key,
+                        format!("expected 0 < cfl <= 1, got {c}"),
+                    ));
                 }
                 self.cfl = c
             }

@@ -9,8 +9,8 @@ use std::time::Instant;
 use super::cases::Case;
 use super::checkpoint::{self, RunState};
 use super::diagnostics::diagnostics;
-use super::energy::{energy, EnergyRow};
-use super::{vtk, SphError};
+use super::energy::{EnergyRow, energy};
+use super::{SphError, vtk};
 
 /// How to run.
 #[derive(Debug, Clone, Default)]
@@ -67,12 +67,19 @@ fn output(case: &Case, rs: &mut RunState, out: Option<&Path>) -> Result<(), SphE
     if let Some(r) = case.observe() {
         rs.probe.push(r);
     }
-    if let Some(dir) = out {
-        vtk::write_frame(&dir.join("frames").join(format!("frame_{:05}.vtk", rs.n_out)), w)?;
-        write_tables(case, rs, dir)?;
-        checkpoint::write(&dir.join("checkpoint.bin"), &case.name, &case.overrides, w, rs)?;
-    }
+    let k = rs.n_out;
     rs.n_out += 1;
+    if let Some(dir) = out {
+        vtk::write_frame(&dir.join("frames").join(format!("frame_{k:05}.vtk")), w)?;
+        write_tables(case, rs, dir)?;
+        checkpoint::write(
+            &dir.join("checkpoint.bin"),
+            &case.name,
+            &case.overrides,
+            w,
+            rs,
+        )?;
+    }
     Ok(())
 }
 
@@ -99,7 +106,11 @@ fn write_tables(case: &Case, rs: &RunState, dir: &Path) -> Result<(), SphError> 
 }
 
 /// Run `case` to `params.t_end_s` (or `max_steps`), continuing from `resume` when given.
-pub fn run(case: &mut Case, opts: &RunOptions, resume: Option<RunState>) -> Result<RunSummary, SphError> {
+pub fn run(
+    case: &mut Case,
+    opts: &RunOptions,
+    resume: Option<RunState>,
+) -> Result<RunSummary, SphError> {
     let out = opts.out_dir.as_deref();
     let mut rs = resume.unwrap_or_default();
     let every = case.world.params.output_every_s;
@@ -129,7 +140,10 @@ pub fn run(case: &mut Case, opts: &RunOptions, resume: Option<RunState>) -> Resu
             if let Some(dir) = out {
                 // the world holds the last good state
                 let _ = vtk::write_frame(&dir.join("frames").join("last_good.vtk"), &case.world);
-                let _ = crate::output::write_atomic(dir.join("divergence.txt"), format!("{e}\n").as_bytes());
+                let _ = crate::output::write_atomic(
+                    dir.join("divergence.txt"),
+                    format!("{e}\n").as_bytes(),
+                );
             }
             if let Some(b) = &bar {
                 b.abandon();
@@ -137,11 +151,13 @@ pub fn run(case: &mut Case, opts: &RunOptions, resume: Option<RunState>) -> Resu
             return Err(e);
         }
         steps += 1;
-        if case.world.t_s >= every * rs.n_out as f64 {
+        // outputs on the schedule t_k = k * every (a relative 1e-9 slack so that an end time on
+        // the schedule gets its output in the loop)
+        if case.world.t_s >= every * rs.n_out as f64 * (1.0 - 1e-9) {
             output(case, &mut rs, out)?;
         }
         if let Some(b) = &bar
-            && steps % 20 == 0
+            && steps.is_multiple_of(20)
         {
             let el = start.elapsed().as_secs_f64();
             b.set_position(((case.world.t_s / t_end) * 1000.0) as u64);
@@ -157,12 +173,27 @@ pub fn run(case: &mut Case, opts: &RunOptions, resume: Option<RunState>) -> Resu
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
-    // a final output at the end time unless the last step just wrote one
+    // an end off the output schedule: keep a checkpoint of the final state, but add no rows,
+    // so that a run resumed from it writes exactly what an uninterrupted run writes
     let last_t = rs.energy.last().map(|r| r[0]).unwrap_or(f64::NAN);
-    if last_t != case.world.t_s {
-        output(case, &mut rs, out)?;
+    if last_t != case.world.t_s
+        && let Some(dir) = out
+    {
+        checkpoint::write(
+            &dir.join("checkpoint.bin"),
+            &case.name,
+            &case.overrides,
+            &case.world,
+            &rs,
+        )?;
     }
-    let scalars = case.scalars(&rs.probe);
+    let mut probe_rows = rs.probe.clone();
+    if last_t != case.world.t_s
+        && let Some(r) = case.observe()
+    {
+        probe_rows.push(r);
+    }
+    let scalars = case.scalars(&probe_rows);
     Ok(RunSummary {
         particles: n,
         boundary_particles: case.world.bound.len(),

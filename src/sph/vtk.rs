@@ -12,7 +12,8 @@ use super::{ParticleKind, SphError, SphWorld};
 pub fn frame_text(w: &SphWorld) -> String {
     let eos = w.eos();
     // (kind, set, index) in id order
-    let mut rows: Vec<(u32, ParticleKind, bool, usize)> = Vec::with_capacity(w.fluid.len() + w.bound.len());
+    let mut rows: Vec<(u32, ParticleKind, bool, usize)> =
+        Vec::with_capacity(w.fluid.len() + w.bound.len());
     for i in 0..w.fluid.len() {
         rows.push((w.fluid.id[i], ParticleKind::Fluid, true, i));
     }
@@ -43,7 +44,10 @@ pub fn frame_text(w: &SphWorld) -> String {
     for k in 0..n {
         let _ = writeln!(s, "1 {k}");
     }
-    let _ = writeln!(s, "POINT_DATA {n}\nSCALARS kind int 1\nLOOKUP_TABLE default");
+    let _ = writeln!(
+        s,
+        "POINT_DATA {n}\nSCALARS kind int 1\nLOOKUP_TABLE default"
+    );
     for r in &rows {
         let _ = writeln!(s, "{}", r.1 as i32);
     }

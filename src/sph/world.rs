@@ -93,10 +93,16 @@ impl SphWorld {
     ) -> Result<Self, SphError> {
         let p = &params;
         if !(p.dp_m > 0.0 && p.h_over_dp > 0.0) {
-            return Err(SphError::invalid("dp_m", "spacing and h/dp must be positive"));
+            return Err(SphError::invalid(
+                "dp_m",
+                "spacing and h/dp must be positive",
+            ));
         }
         if !(c0_m_s > 0.0 && c0_m_s.is_finite()) {
-            return Err(SphError::invalid("c0_m_s", format!("speed of sound {c0_m_s} must be positive")));
+            return Err(SphError::invalid(
+                "c0_m_s",
+                format!("speed of sound {c0_m_s} must be positive"),
+            ));
         }
         if fluid.is_empty() {
             return Err(SphError::invalid("case", "no fluid particles"));
@@ -104,12 +110,18 @@ impl SphWorld {
         if let Some(&g) = bound.group.iter().max()
             && g as usize > motions.len()
         {
-            return Err(SphError::invalid("motions", format!("boundary group {g} has no motion")));
+            return Err(SphError::invalid(
+                "motions",
+                format!("boundary group {g} has no motion"),
+            ));
         }
         let h = p.h_m();
         let grid = CellGrid::new(domain[0], domain[1], domain[2], domain[3], 2.0 * h);
         if grid.cells() > 50_000_000 {
-            return Err(SphError::invalid("dp_m", "domain too large for this spacing (more than 5e7 cells)"));
+            return Err(SphError::invalid(
+                "dp_m",
+                "domain too large for this spacing (more than 5e7 cells)",
+            ));
         }
         let eos = Tait::new(p.rho0_kg_m3, c0_m_s);
         let gmag = (p.gravity_m_s2[0].powi(2) + p.gravity_m_s2[1].powi(2)).sqrt();
@@ -132,7 +144,7 @@ impl SphWorld {
             } else {
                 2.0 * p.delta * h * c0_m_s
             },
-            fourtakas_k: p.rho0_kg_m3 * gmag / eos.b,
+            fourtakas_k: p.rho0_kg_m3 * gmag,
             xsph_eps: p.xsph_eps,
             nu: if p.viscosity == ViscosityKind::LaminarSps {
                 p.nu_m2_s
@@ -204,9 +216,11 @@ impl SphWorld {
 
     /// Sort the fluid (and, when they move or on the first call, the boundary) by cell.
     pub fn sort(&mut self) {
-        self.sorter.sort(&self.grid, &mut self.fluid, &mut self.fstarts);
+        self.sorter
+            .sort(&self.grid, &mut self.fluid, &mut self.fstarts);
         if !self.bound_sorted || self.has_moving() {
-            self.sorter.sort(&self.grid, &mut self.bound, &mut self.bstarts);
+            self.sorter
+                .sort(&self.grid, &mut self.bound, &mut self.bstarts);
             self.bound_sorted = true;
         }
     }
@@ -283,10 +297,14 @@ impl SphWorld {
             tau.clear();
         }
         let tau_s = &tau[..];
-        par_fill(pool.as_ref(), rates, |i| fluid_rate(i, k, c, grid, f, fs, b, bs, tau_s));
+        par_fill(pool.as_ref(), rates, |i| {
+            fluid_rate(i, k, c, grid, f, fs, b, bs, tau_s)
+        });
         let dynamic = c.boundary == BoundaryKind::Dynamic;
         if dynamic && !b.is_empty() {
-            par_fill(pool.as_ref(), brates, |i| boundary_drho(i, k, c, grid, b, f, fs));
+            par_fill(pool.as_ref(), brates, |i| {
+                boundary_drho(i, k, c, grid, b, f, fs)
+            });
         }
         // unpack and reduce in a fixed (serial) order: deterministic for any thread count
         let mut s = EvalSummary::default();
@@ -297,7 +315,9 @@ impl SphWorld {
             fluid.drho[i] = r.drho;
             s.a_max = s.a_max.max(r.ax * r.ax + r.az * r.az);
             s.sig_max = s.sig_max.max(r.sig);
-            s.v_max = s.v_max.max(fluid.u[i] * fluid.u[i] + fluid.w[i] * fluid.w[i]);
+            s.v_max = s
+                .v_max
+                .max(fluid.u[i] * fluid.u[i] + fluid.w[i] * fluid.w[i]);
             s.loss_w += m * r.loss;
             s.wall_pot_j += m * r.pot;
         }
@@ -364,7 +384,10 @@ impl SphWorld {
     /// Check the current state; on failure name the offending particles.
     pub fn check_state(&self) -> Result<(), SphError> {
         let rho0 = self.params.rho0_kg_m3;
-        let (lo, hi) = (self.params.rho_min_ratio * rho0, self.params.rho_max_ratio * rho0);
+        let (lo, hi) = (
+            self.params.rho_min_ratio * rho0,
+            self.params.rho_max_ratio * rho0,
+        );
         let mut bad_nan = Vec::new();
         let mut bad_rho = Vec::new();
         let mut bad_out = Vec::new();

@@ -1,7 +1,7 @@
 //! Dam break: collapse of a square water column of side a against the back wall
 //! (Martin and Moyce 1952; BRIEF section 5; REFERENCES.md 1).
 
-use super::{domain_around, fill_rect, finish_ids, hydrostatic_density, sound_speed, tank, Probe};
+use super::{Probe, domain_around, fill_rect, finish_ids, hydrostatic_density, sound_speed, tank};
 use crate::sph::world::Container;
 use crate::sph::{ParticleSet, SphError, SphParams, SphWorld, Tait};
 
@@ -41,7 +41,11 @@ pub(super) fn defaults(p: &mut SphParams) {
     p.output_every_s = 0.005;
 }
 
-pub(super) fn build(params: SphParams, a: f64, tank_len: f64) -> Result<(SphWorld, Probe), SphError> {
+pub(super) fn build(
+    params: SphParams,
+    a: f64,
+    tank_len: f64,
+) -> Result<(SphWorld, Probe), SphError> {
     let dp = params.dp_m;
     let g = -params.gravity_m_s2[1];
     // Mach 0.1 on v_max = sqrt(2 g a) (BRIEF section 4): c0 = 10.587 m/s for a = 57.15 mm
@@ -50,7 +54,9 @@ pub(super) fn build(params: SphParams, a: f64, tank_len: f64) -> Result<(SphWorl
     let n = (a / dp + 1e-9).floor();
     let top = n * dp;
     let mut fluid = ParticleSet::default();
-    fill_rect(&mut fluid, 0.0, top, 0.0, top, dp, |_, z| hydrostatic_density(&eos, g, top, z));
+    fill_rect(&mut fluid, 0.0, top, 0.0, top, dp, |_, z| {
+        hydrostatic_density(&eos, g, top, z)
+    });
     let mut bound = ParticleSet::default();
     tank(&mut bound, &params, &eos, tank_len, 2.0 * a, top);
     finish_ids(&fluid, &mut bound);

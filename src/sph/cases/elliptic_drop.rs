@@ -2,7 +2,7 @@
 //! velocity (-A0 x, A0 z), no gravity, started with its exact pressure field
 //! `p = p0 (1 - r^2/R^2)`, `p0 = rho A0^2 R^2 / 2`.
 
-use super::{domain_around, set_kinematics, Probe};
+use super::{Probe, domain_around, set_kinematics};
 use crate::sph::{ParticleSet, SphError, SphParams, SphWorld, Tait};
 
 pub(super) fn defaults(p: &mut SphParams) {
@@ -15,7 +15,11 @@ pub(super) fn defaults(p: &mut SphParams) {
     p.c0_m_s = Some(1400.0);
 }
 
-pub(super) fn build(params: SphParams, radius: f64, a0: f64) -> Result<(SphWorld, Probe), SphError> {
+pub(super) fn build(
+    params: SphParams,
+    radius: f64,
+    a0: f64,
+) -> Result<(SphWorld, Probe), SphError> {
     let dp = params.dp_m;
     let c0 = super::sound_speed(&params, a0 * radius);
     let eos = Tait::new(params.rho0_kg_m3, c0);
@@ -33,12 +37,16 @@ pub(super) fn build(params: SphParams, radius: f64, a0: f64) -> Result<(SphWorld
     }
     let p0 = 0.5 * eos.rho0 * a0 * a0 * radius * radius;
     set_kinematics(&mut fluid, &eos, |x, z| {
-        (-a0 * x, a0 * z, p0 * (1.0 - (x * x + z * z) / (radius * radius)))
+        (
+            -a0 * x,
+            a0 * z,
+            p0 * (1.0 - (x * x + z * z) / (radius * radius)),
+        )
     });
     let z2_0 = fluid.z.iter().map(|z| z * z).sum::<f64>() / fluid.len() as f64;
     let bound = ParticleSet::default();
     // room for the drop to stretch to b = 4 R (t about 20 ms at A0 = 100/s)
-    let mut dom = domain_around(&fluid, &bound, 0.0, 0.0);
+    let mut dom = domain_around(&fluid, &bound, 0.5 * radius, 0.0);
     dom[2] = -4.0 * radius;
     dom[3] = 4.0 * radius;
     let w = SphWorld::new(params, fluid, bound, dom, c0, Vec::new())?;

@@ -6,9 +6,11 @@ mod elliptic_drop;
 mod hydrostatic;
 mod seiche;
 
-pub use dambreak::{front_m as dambreak_front_m, MARTIN_MOYCE_SQUARE};
+pub use dambreak::{MARTIN_MOYCE_SQUARE, front_m as dambreak_front_m};
 pub use hydrostatic::pressure_error as hydrostatic_pressure_error;
-pub use seiche::{linear_period as seiche_linear_period, period_from_rows as seiche_period_from_rows};
+pub use seiche::{
+    linear_period as seiche_linear_period, period_from_rows as seiche_period_from_rows,
+};
 
 use super::params::{BoundaryKind, SphParams};
 use super::{ParticleSet, SphError, SphWorld, Tait};
@@ -174,12 +176,16 @@ pub fn build_case(name: &str, overrides: &[(String, String)]) -> Result<Case, Sp
                 .parse::<f64>()
                 .ok()
                 .filter(|x| x.is_finite() && *x > 0.0)
-                .ok_or_else(|| SphError::invalid(key, format!("expected a positive number, got {v:?}"))),
+                .ok_or_else(|| {
+                    SphError::invalid(key, format!("expected a positive number, got {v:?}"))
+                }),
         }
     };
     let (world, probe) = match name {
         "hydrostatic" => hydrostatic::build(params, get("length_m", 1.0)?, get("depth_m", 0.5)?)?,
-        "elliptic-drop" => elliptic_drop::build(params, get("radius_m", 1.0)?, get("a0_per_s", 100.0)?)?,
+        "elliptic-drop" => {
+            elliptic_drop::build(params, get("radius_m", 1.0)?, get("a0_per_s", 100.0)?)?
+        }
         "dambreak" => {
             let a = get("width_m", 0.05715)?;
             dambreak::build(params, a, get("tank_length_m", 6.0 * a)?)?
@@ -275,7 +281,14 @@ pub fn add_wall_line(
             let s = (i as f64 + 0.5) * step;
             let x = p0[0] + s * t[0] - off * n[0];
             let z = p0[1] + s * t[1] - off * n[1];
-            set.push_boundary(0, x, z, rho(x, z), if k == 0 { n } else { [0.0, 0.0] }, group);
+            set.push_boundary(
+                0,
+                x,
+                z,
+                rho(x, z),
+                if k == 0 { n } else { [0.0, 0.0] },
+                group,
+            );
         }
     }
 }
@@ -291,15 +304,40 @@ pub fn wall_layers(params: &SphParams) -> usize {
 
 /// An open-topped rectangular tank with inner faces x = 0, x = `length`, z = 0 and walls up to
 /// `wall_top` (m), with hydrostatic wall densities below the level `eta` (m).
-pub fn tank(set: &mut ParticleSet, params: &SphParams, eos: &Tait, length: f64, wall_top: f64, eta: f64) {
+pub fn tank(
+    set: &mut ParticleSet,
+    params: &SphParams,
+    eos: &Tait,
+    length: f64,
+    wall_top: f64,
+    eta: f64,
+) {
     let dp = params.dp_m;
     let nl = wall_layers(params);
     let g = -params.gravity_m_s2[1];
     let rho = |_x: f64, z: f64| hydrostatic_density(eos, g, eta, z);
     let ext = nl as f64 * dp;
-    add_wall_line(set, [-ext, 0.0], [length + ext, 0.0], [0.0, 1.0], nl, dp, 0, rho);
+    add_wall_line(
+        set,
+        [-ext, 0.0],
+        [length + ext, 0.0],
+        [0.0, 1.0],
+        nl,
+        dp,
+        0,
+        rho,
+    );
     add_wall_line(set, [0.0, 0.0], [0.0, wall_top], [1.0, 0.0], nl, dp, 0, rho);
-    add_wall_line(set, [length, wall_top], [length, 0.0], [-1.0, 0.0], nl, dp, 0, rho);
+    add_wall_line(
+        set,
+        [length, wall_top],
+        [length, 0.0],
+        [-1.0, 0.0],
+        nl,
+        dp,
+        0,
+        rho,
+    );
 }
 
 /// Give boundary particles ids after the fluid's (fluid 0..nf, boundary nf..).
@@ -312,7 +350,12 @@ pub fn finish_ids(fluid: &ParticleSet, bound: &mut ParticleSet) {
 
 /// The bounding box of all particles, grown by `margin` on every side and `top` above (m).
 pub fn domain_around(fluid: &ParticleSet, bound: &ParticleSet, margin: f64, top: f64) -> [f64; 4] {
-    let mut d = [f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY];
+    let mut d = [
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    ];
     for s in [fluid, bound] {
         for i in 0..s.len() {
             d[0] = d[0].min(s.x[i]);
@@ -321,5 +364,10 @@ pub fn domain_around(fluid: &ParticleSet, bound: &ParticleSet, margin: f64, top:
             d[3] = d[3].max(s.z[i]);
         }
     }
-    [d[0] - margin, d[1] + margin, d[2] - margin, d[3] + margin + top]
+    [
+        d[0] - margin,
+        d[1] + margin,
+        d[2] - margin,
+        d[3] + margin + top,
+    ]
 }

@@ -2,7 +2,7 @@
 //! from the linear standing wave at the instant of zero velocity,
 //! `eta = a cos(k x)`, `p = rho0 g ((h - z) + eta cosh(k z)/cosh(k h))` (z from the bed).
 
-use super::{domain_around, finish_ids, sound_speed, tank, Probe};
+use super::{Probe, domain_around, finish_ids, sound_speed, tank};
 use crate::sph::world::Container;
 use crate::sph::{ParticleSet, SphError, SphParams, SphWorld, Tait};
 
@@ -29,7 +29,10 @@ pub(super) fn build(
     let dp = params.dp_m;
     let g = -params.gravity_m_s2[1];
     if amp >= depth {
-        return Err(SphError::invalid("amplitude_m", "must be smaller than depth_m"));
+        return Err(SphError::invalid(
+            "amplitude_m",
+            "must be smaller than depth_m",
+        ));
     }
     let c0 = sound_speed(&params, (g * depth).sqrt());
     let eos = Tait::new(params.rho0_kg_m3, c0);
@@ -53,7 +56,14 @@ pub(super) fn build(
         }
     }
     let mut bound = ParticleSet::default();
-    tank(&mut bound, &params, &eos, nx as f64 * dp, depth + 2.0 * amp + 3.0 * dp, depth);
+    tank(
+        &mut bound,
+        &params,
+        &eos,
+        nx as f64 * dp,
+        depth + 2.0 * amp + 3.0 * dp,
+        depth,
+    );
     finish_ids(&fluid, &mut bound);
     let dom = domain_around(&fluid, &bound, 4.0 * params.h_m(), 0.5 * depth);
     let mut w = SphWorld::new(params, fluid, bound, dom, c0, Vec::new())?;

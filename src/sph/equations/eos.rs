@@ -68,7 +68,10 @@ mod tests {
             let e = 1e-4;
             let d = (eos.energy_per_kg(rho + e) - eos.energy_per_kg(rho - e)) / (2.0 * e);
             let want = eos.pressure(rho) / (rho * rho);
-            assert!((d - want).abs() < 1e-6 * (1.0 + want.abs()), "{d} vs {want}");
+            assert!(
+                (d - want).abs() < 1e-6 * (1.0 + want.abs()),
+                "{d} vs {want}"
+            );
         }
         assert_eq!(eos.energy_per_kg(1000.0), 0.0);
         // gamma = 7 multiplications equal powi

@@ -6,16 +6,17 @@
 //! Per fluid pair (a, b), with `F = (1/r) dW/dr` so that `grad_a W_ab = F r_ab`:
 //! - continuity (BRIEF eq. 8): `d rho_a/dt = sum_b m_b v_ab . r_ab F`;
 //! - density diffusion (REFERENCES.md 5.5): `D_a = 2 delta h c0 sum_b [(rho_b - rho_a) - drho^H_ab]
-//!   (-F r^2)/(r^2 + eta^2) m_b/rho_b`, with `drho^H_ab` the hydrostatic difference (Fourtakas)
-//!   or 0 (Molteni-Colagrossi); boundary neighbours are left out (DualSPHysics DDT=3);
+//!   (-F r^2)/(r^2 + eta^2) m_b/rho_b`, with `drho^H_ab` the hydrostatic difference (Fourtakas,
+//!   taken about rho_a: see the loop) or 0 (Molteni-Colagrossi); boundary neighbours are left
+//!   out (DualSPHysics DDT=3);
 //! - momentum (BRIEF eq. 10): `dv_a/dt = -sum_b m_b (P_a/rho_a^2 + P_b/rho_b^2 + Pi_ab) F r_ab + g`;
 //! - Monaghan viscosity (BRIEF eq. 11, REFERENCES.md 5.3, cbar = c0 as in DualSPHysics).
 
 use super::Tait;
+use crate::sph::ParticleSet;
 use crate::sph::kernel::Kernel;
 use crate::sph::neighbours::CellGrid;
 use crate::sph::params::{BoundaryKind, DensityDiffusion};
-use crate::sph::ParticleSet;
 
 /// Constants of the rate pass, derived once from [`crate::sph::SphParams`].
 #[derive(Debug, Clone, PartialEq)]
@@ -40,7 +41,7 @@ pub struct Constants {
     pub diffusion: DensityDiffusion,
     /// 2 delta h c0, m^2/s.
     pub delta_coef: f64,
-    /// rho0 |g| / B of the Fourtakas hydrostatic term, 1/m.
+    /// rho0 |g| of the Fourtakas hydrostatic term, Pa/m.
     pub fourtakas_k: f64,
     /// XSPH epsilon (0 off).
     pub xsph_eps: f64,
@@ -104,7 +105,7 @@ pub fn fluid_rate<K: Kernel>(
     let alpha_c0 = c.alpha_c0;
     let diff = c.diffusion != DensityDiffusion::None;
     let fourtakas = c.diffusion == DensityDiffusion::Fourtakas;
-    let rho0 = c.eos.rho0;
+    let kf_a = c.fourtakas_k / (c.eos.b + f.p[i]);
     let xsph = c.xsph_eps > 0.0;
     let laminar = c.nu > 0.0;
     let sps = c.sps && !tau.is_empty();
@@ -152,10 +153,13 @@ pub fn fluid_rate<K: Kernel>(
             if diff {
                 let mut d = rj - ri;
                 if fourtakas {
-                    // rho0 [(1 + x)^(1/7) - 1] to second order in x = rho0 g z_ab / B
-                    // (|x| < 7 g 2h / c0^2 ~ 1e-4, so the dropped x^3 term is ~1e-13 relative)
-                    let x = c.fourtakas_k * dz;
-                    d -= rho0 * (x / 7.0) * (1.0 - 3.0 * x / 7.0);
+                    // hydrostatic density difference for dP = rho0 |g| z_ab about particle a:
+                    // rho_a [(1 + x)^(1/7) - 1], x = rho0 |g| z_ab / (B + P_a), to second order in
+                    // x (|x| < 7 |g| 2h / c0^2 ~ 1e-3, so the dropped x^3 term is ~1e-9 of it).
+                    // About a rather than about rho0 (DualSPHysics): exact for a linear
+                    // pressure profile, so a tank at rest sees no diffusion at any depth.
+                    let x = kf_a * dz;
+                    d -= ri * (x / 7.0) * (1.0 - 3.0 * x / 7.0);
                 }
                 dd += d * (-fac * r2) * inv / rj;
             }
@@ -251,8 +255,8 @@ pub fn fluid_rate<K: Kernel>(
                                 let q = y / two_dp;
                                 let sq = q.sqrt();
                                 let rr = a_coef * (1.0 / sq - sq);
-                                let pp = 0.5
-                                    * (1.0 + (std::f64::consts::PI * xt2.sqrt() / c.dp).cos());
+                                let pp =
+                                    0.5 * (1.0 + (std::f64::consts::PI * xt2.sqrt() / c.dp).cos());
                                 let fm = 0.5 * rr * pp;
                                 ax += fm * nx;
                                 az += fm * nz;

@@ -3,9 +3,9 @@
 //! `|S| = sqrt(2 S_ij S_ij)`, `C_s = 0.12`, `C_I = 0.0066`, `Delta = dp/sqrt(2)`,
 //! with the velocity gradient `dv_i/dx_j = -sum_b V_b v_ab,i dW/dx_j`.
 
+use crate::sph::ParticleSet;
 use crate::sph::kernel::Kernel;
 use crate::sph::neighbours::CellGrid;
-use crate::sph::ParticleSet;
 
 /// Smagorinsky constant C_s.
 pub const C_S: f64 = 0.12;
@@ -14,6 +14,7 @@ pub const C_I: f64 = 0.0066;
 
 /// SPS stress of fluid particle `i` divided by rho_i^2, as `[xx, xz, zz]` (m^5/(kg s^2)),
 /// ready for the momentum sum `sum_b m_b (tau_a/rho_a^2 + tau_b/rho_b^2) . grad W`.
+#[allow(clippy::too_many_arguments)]
 pub fn sps_tau<K: Kernel>(
     i: usize,
     k: &K,

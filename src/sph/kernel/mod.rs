@@ -89,10 +89,26 @@ mod tests {
     #[test]
     fn kernel_vanishes_at_support_and_gradient_nonpositive() {
         let h = 0.3;
-        let ks: [Box<dyn Fn(f64) -> (f64, f64)>; 4] = [
-            Box::new(|r| (WendlandC2::with_h(h).w(r), WendlandC2::with_h(h).grad_factor(r))),
-            Box::new(|r| (CubicSpline::with_h(h).w(r), CubicSpline::with_h(h).grad_factor(r))),
-            Box::new(|r| (CubicSplineTc::with_h(h).w(r), CubicSplineTc::with_h(h).grad_factor(r))),
+        type Eval<'a> = Box<dyn Fn(f64) -> (f64, f64) + 'a>;
+        let ks: [Eval<'_>; 4] = [
+            Box::new(|r| {
+                (
+                    WendlandC2::with_h(h).w(r),
+                    WendlandC2::with_h(h).grad_factor(r),
+                )
+            }),
+            Box::new(|r| {
+                (
+                    CubicSpline::with_h(h).w(r),
+                    CubicSpline::with_h(h).grad_factor(r),
+                )
+            }),
+            Box::new(|r| {
+                (
+                    CubicSplineTc::with_h(h).w(r),
+                    CubicSplineTc::with_h(h).grad_factor(r),
+                )
+            }),
             Box::new(|r| (Vaughan::with_h(h).w(r), Vaughan::with_h(h).grad_factor(r))),
         ];
         for k in ks.iter() {
