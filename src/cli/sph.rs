@@ -139,6 +139,13 @@ pub fn run(args: SphArgs) -> Result<(), CliError> {
             summary.particle_steps_per_s.into(),
         );
         m.insert("t_s".into(), summary.t_s.into());
+        if let Some(c) = summary.cpu_s {
+            m.insert("cpu_s".into(), c.into());
+            if c > 0.0 {
+                let ps = summary.particles as f64 * summary.steps as f64 / c;
+                m.insert("particle_steps_per_cpu_s".into(), ps.into());
+            }
+        }
         m.insert("dp_m".into(), case.world.params.dp_m.into());
         m.insert("c0_m_s".into(), case.world.consts.eos.c0.into());
         for (k, v) in summary.scalars {

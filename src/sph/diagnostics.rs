@@ -33,9 +33,8 @@ pub fn diagnostics(w: &SphWorld) -> Diagnostics {
     for i in 0..f.len() {
         d.rho_min_kg_m3 = d.rho_min_kg_m3.min(f.rho[i]);
         d.rho_max_kg_m3 = d.rho_max_kg_m3.max(f.rho[i]);
-        // the sort may be one step old: search the particle's current cell block
-        let cell = w.grid.cell_of(f.x[i], f.z[i]);
-        let _ = cell;
+        // cells from the last sort (one step old at most): pairs at the edge of the
+        // support may be missed, which only lowers `pairs` by a hair
         for (a, e) in w.grid.block(f.cell[i], &w.fstarts) {
             for j in a..e {
                 if j <= i {

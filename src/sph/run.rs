@@ -34,6 +34,10 @@ pub struct RunSummary {
     pub wall_s: f64,
     /// Fluid particles times steps per wall-clock second.
     pub particle_steps_per_s: f64,
+    /// CPU time of the process during the stepping (all threads), s; `None` where
+    /// `/proc/self/stat` is not available. On a shared machine this, not `wall_s`, measures the
+    /// code's speed.
+    pub cpu_s: Option<f64>,
     /// Final simulated time, s.
     pub t_s: f64,
     /// Accumulated outputs (also what was written).
@@ -134,6 +138,7 @@ pub fn run(
     };
     let n = case.world.n_fluid();
     let start = Instant::now();
+    let cpu0 = process_cpu_s();
     let mut steps = 0u64;
     while case.world.t_s < t_end && (max_steps == 0 || steps < max_steps) {
         if let Err(e) = case.world.step() {
@@ -170,6 +175,10 @@ pub fn run(
         }
     }
     let wall = start.elapsed().as_secs_f64();
+    let cpu_s = match (cpu0, process_cpu_s()) {
+        (Some(a), Some(b)) => Some(b - a),
+        _ => None,
+    };
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
@@ -204,6 +213,7 @@ pub fn run(
         } else {
             0.0
         },
+        cpu_s,
         t_s: case.world.t_s,
         state: rs,
         scalars,
@@ -218,4 +228,16 @@ pub fn resume_case(path: &Path, extra: &[(String, String)]) -> Result<(Case, Run
     let mut case = super::cases::build_case(&name, &overrides)?;
     let rs = checkpoint::restore(path, &bytes, &mut case.world)?;
     Ok((case, rs))
+}
+
+/// User + system CPU time of this process, s, from `/proc/self/stat` (Linux; clock ticks of
+/// 1/100 s, the kernel's USER_HZ on every mainstream Linux build).
+pub fn process_cpu_s() -> Option<f64> {
+    let s = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // fields after the parenthesised command name; utime and stime are fields 14 and 15
+    let rest = &s[s.rfind(')')? + 2..];
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let ut: f64 = f.get(11)?.parse().ok()?;
+    let st: f64 = f.get(12)?.parse().ok()?;
+    Some((ut + st) / 100.0)
 }

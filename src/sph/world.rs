@@ -355,13 +355,11 @@ impl SphWorld {
             grid,
             consts,
             fstarts,
-            brates,
             pool,
             ..
         } = self;
         let (f, grid, c, fs) = (&*fluid, &*grid, &*consts, &fstarts[..]);
         let mut out = vec![0.0; f.len()];
-        let _ = brates;
         par_fill(pool.as_ref(), &mut out, |i| {
             let w0 = k.w(0.0);
             let (mut num, mut den) = (w0, w0 / f.rho[i]);
