@@ -7,7 +7,9 @@ use crate::sph::world::Container;
 use crate::sph::{ParticleSet, SphError, SphParams, SphWorld, Tait};
 
 pub(super) fn defaults(p: &mut SphParams) {
-    p.dp_m = 0.02;
+    // 50 layers over the depth: the period converges from below (-3.0 % at dp = 0.02 m,
+    // -1.8 % at 0.01 m against full linear dispersion, L = 2 m, h = 0.5 m)
+    p.dp_m = 0.01;
     // about 2.3 periods of the default basin (T = 1.977 s)
     p.t_end_s = 4.6;
     p.output_every_s = 0.02;
