@@ -7,7 +7,7 @@
 use std::path::PathBuf;
 
 use surfbreak::photogrammetry::field_campaign::{
-    CameraOption, CampaignSpec, campaign_files, generate, rectification_files, rectify_campaign,
+    CameraOption, CampaignSpec, barrel_table_csv, campaign_files, fit_barrel_table, generate, rectification_files, rectify_campaign,
     summarise, summary_csv, write_files,
 };
 
@@ -29,6 +29,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for option in CameraOption::ALL {
         let rect = rectify_campaign(&campaign, option)?;
         write_files(&dir, &rectification_files(&rect))?;
+        /* Fit the cubic to each wave's rectified barrel: the field barrel table */
+        let table = fit_barrel_table(&rect)?;
+        write_files(
+            &dir,
+            &[(
+                format!("rectified/{}/barrels.csv", option.name()),
+                barrel_table_csv(&table),
+            )],
+        )?;
         let s = summarise(&campaign, &rect);
         eprintln!("{s:?}");
         rows.push(s);

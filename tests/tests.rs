@@ -8,5 +8,6 @@ mod bathymetry_io;
 mod cli_contract;
 mod photogrammetry;
 mod refraction;
+mod sph;
 mod surface;
 mod waves;

@@ -811,6 +811,23 @@ where
     Ok(rows)
 }
 
+/// The field barrel table with each wave's barrel fitted by Longuet-Higgins' cubic
+/// ([`crate::barrel::fit_barrel`], BRIEF eq. 27, default robust fit), with the fit's standard
+/// deviations of l, w and theta.
+pub fn fit_barrel_table(
+    rect: &CampaignRectification,
+) -> Result<Vec<BarrelTableRow>, PhotogrammetryError> {
+    let params = crate::barrel::BarrelFitParams::default();
+    barrel_table(rect, |pts| {
+        crate::barrel::fit_barrel(pts, &params).map(|f| BarrelMeasure {
+            length_m: f.length_m,
+            width_m: f.width_m,
+            theta_deg: f.theta_deg,
+            sigma: Some([f.sigma.length_m, f.sigma.width_m, f.sigma.theta_deg]),
+        })
+    })
+}
+
 /// The barrel table as CSV: `wave, height_m, sigma_height_m, w_m, l_m, theta_deg, l_over_w,
 /// l_over_h, w_over_h` plus the fit's standard deviations when given (ratios' uncertainties by
 /// first-order propagation, inputs taken as independent).
