@@ -7,8 +7,8 @@
 use std::path::PathBuf;
 
 use surfbreak::photogrammetry::field_campaign::{
-    CameraOption, CampaignSpec, barrel_table_csv, campaign_files, fit_barrel_table, generate, rectification_files, rectify_campaign,
-    summarise, summary_csv, write_files,
+    CameraOption, CampaignSpec, barrel_table_csv, campaign_files, fit_barrel_table, generate,
+    rectification_files, rectify_campaign, summarise, summary_csv, write_files,
 };
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {

@@ -6,6 +6,7 @@ mod barrel;
 mod bathymetry_grid;
 mod bathymetry_io;
 mod cli_contract;
+mod field_table;
 mod photogrammetry;
 mod refraction;
 mod sph;
