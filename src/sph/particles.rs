@@ -1,6 +1,6 @@
 //! Particles as structure-of-arrays (f64), one set for the fluid and one for the walls.
 
-/// Kind of a particle as written to VTK frames (HELPERS_COMMON.md shared format).
+/// Kind of a particle as written to VTK frames (docs/formats.md shared format).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ParticleKind {
     /// Fluid (0).

@@ -1,4 +1,4 @@
-//! Particle frames as legacy ASCII VTK POLYDATA in the shared format of HELPERS_COMMON.md:
+//! Particle frames as legacy ASCII VTK POLYDATA in the shared format of docs/formats.md:
 //! title `surfbreak sph frame t_s=<t> step=<n> dp_m=<dp> h_m=<h>`, POINTS `x 0 z`, VERTICES,
 //! POINT_DATA with `kind` (0 fluid, 1 fixed, 2 moving), `id`, `density_kg_m3`, `pressure_pa`
 //! and `VECTORS velocity_m_s` (`u 0 w`). Particles are written in id order.
