@@ -8,6 +8,7 @@ mod bathymetry_io;
 mod cli_contract;
 mod field_table;
 mod photogrammetry;
+mod pipeline_run;
 mod refraction;
 mod sph;
 mod surface;

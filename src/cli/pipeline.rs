@@ -66,6 +66,24 @@ pub fn run(args: RunArgs) -> Result<(), CliError> {
         s.grid_shape.1,
         s.nodata_cells
     );
+    let broke = s.peaks.iter().filter(|p| p.peak.is_some()).count();
+    match s.mean_peak_m {
+        Some((x, y)) => eprintln!(
+            "  {broke} of {} swells break on the grid; mean peak at x = {x:.1} m, y = {y:.1} m",
+            s.scenarios
+        ),
+        None => eprintln!("  no swell breaks on the grid: no peak orthogonals"),
+    }
+    if let Some(p) = s.profiles.first() {
+        let secs: Vec<String> = p.sections.iter().map(|x| format!("1:{:.0}", x.2)).collect();
+        eprintln!(
+            "  {}: peak orthogonal {:.0} m long, mean peak {:.0} m along it, slope sections {}",
+            p.name,
+            p.orthogonal_length_m,
+            p.peak_s_m,
+            secs.join(", ")
+        );
+    }
     for (stage, secs) in &s.stages_run {
         eprintln!("  done: {stage} ({secs:.2} s)");
     }
@@ -79,6 +97,16 @@ pub fn run(args: RunArgs) -> Result<(), CliError> {
             "nx": s.grid_shape.0,
             "ny": s.grid_shape.1,
             "nodata_cells": s.nodata_cells,
+            "breaking_swells": broke,
+            "mean_peak_x_m": s.mean_peak_m.map(|p| p.0),
+            "mean_peak_y_m": s.mean_peak_m.map(|p| p.1),
+            "profiles": s.profiles.iter().map(|p| serde_json::json!({
+                "scenario": p.name,
+                "orthogonal_length_m": p.orthogonal_length_m,
+                "peak_s_m": p.peak_s_m,
+                "break_gradient": p.break_gradient,
+                "sections": p.sections.iter().map(|x| serde_json::json!({"s_start_m": x.0, "s_end_m": x.1, "gradient": x.2})).collect::<Vec<_>>(),
+            })).collect::<Vec<_>>(),
             "stages_run": s.stages_run.iter().map(|(n, t)| serde_json::json!({"stage": n, "wall_s": t})).collect::<Vec<_>>(),
             "stages_missing": s.stages_missing.iter().map(|(n, i)| serde_json::json!({"stage": n, "issue": i})).collect::<Vec<_>>(),
         }))?;
