@@ -21,7 +21,6 @@ impl CliError {
     }
 
     /// The run failed: exit code 1.
-    #[allow(dead_code)] // used by the stage commands as they land
     pub fn failed(message: impl Into<String>) -> Self {
         Self {
             code: 1,
@@ -60,10 +59,14 @@ where
 }
 
 /// Print exactly one JSON object on stdout.
-#[allow(dead_code)] // used by the stage commands as they land
 pub fn print_json(value: &serde_json::Value) -> Result<(), CliError> {
     let s = serde_json::to_string_pretty(value)
         .map_err(|e| CliError::failed(format!("could not encode JSON: {e}")))?;
-    println!("{s}");
-    Ok(())
+    use std::io::Write;
+    match writeln!(std::io::stdout().lock(), "{s}") {
+        // A closed pipe (`surfbreak ... --json | head`) is not an error of the computation.
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        Err(e) => Err(CliError::failed(format!("could not write to stdout: {e}"))),
+        Ok(()) => Ok(()),
+    }
 }
