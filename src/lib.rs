@@ -26,6 +26,7 @@
 pub mod error;
 pub mod io;
 pub mod output;
+pub mod rng;
 
 pub mod barrel;
 pub mod bathymetry;
