@@ -203,3 +203,55 @@ fn issue_6_cnoidal_train_alpha_0_2() {
 fn issue_6_cnoidal_train_alpha_0_4() {
     verify("0.4", "0.015");
 }
+
+fn channel(kv: &[(&str, &str)]) -> Case {
+    build_case("cnoidal-channel", &sets(kv)).expect("cnoidal-channel builds")
+}
+
+/// Rates `(id, ax, az, drho)` of every fluid particle, by id.
+fn rates_by_id(w: &mut surfbreak::sph::SphWorld) -> Vec<(u32, f64, f64, f64)> {
+    w.eval();
+    let f = &w.fluid;
+    let mut v: Vec<(u32, f64, f64, f64)> = (0..f.len())
+        .map(|i| (f.id[i], f.ax[i], f.az[i], f.drho[i]))
+        .collect();
+    v.sort_by_key(|r| r.0);
+    v
+}
+
+#[test]
+fn issue_6_periodic_channel_rates_do_not_depend_on_where_the_seam_is() {
+    // The channel's physics must not know where its ends are: the same state moved along x
+    // by a third of the period (not a multiple of the spacing, so every particle changes cell
+    // and the pairs across the seam are different ones) gives every particle the same
+    // acceleration and density rate, to round-off (the sums run in a different order:
+    // 1e-9 of the largest value is ~1e6 times f64's epsilon over ~50 neighbours).
+    let mut c = channel(&[("dp_m", "0.03"), ("threads", "1")]);
+    let length = 4.0;
+    let a = rates_by_id(&mut c.world);
+    let mut w = c.world;
+    for s in [&mut w.fluid, &mut w.bound] {
+        for x in s.x.iter_mut() {
+            *x += length / 3.0;
+        }
+    }
+    let mut w = w.with_periodic_x(0.0, length).expect("still periodic");
+    assert!(w.fluid.x.iter().all(|&x| (0.0..length).contains(&x)));
+    let b = rates_by_id(&mut w);
+    let scale_a = a.iter().map(|r| r.1.hypot(r.2)).fold(0.0, f64::max);
+    let scale_d = a.iter().map(|r| r.3.abs()).fold(0.0, f64::max);
+    assert!(scale_a > 1.0 && scale_d > 0.0, "{scale_a} {scale_d}");
+    for (p, q) in a.iter().zip(&b) {
+        assert_eq!(p.0, q.0);
+        assert!(
+            (p.1 - q.1).abs() < 1e-9 * scale_a && (p.2 - q.2).abs() < 1e-9 * scale_a,
+            "particle {}: a ({}, {}) vs ({}, {})",
+            p.0,
+            p.1,
+            p.2,
+            q.1,
+            q.2
+        );
+        assert!((p.3 - q.3).abs() < 1e-9 * scale_d, "particle {}", p.0);
+    }
+}

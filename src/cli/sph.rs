@@ -14,7 +14,7 @@ pub struct SphArgs {
     /// A case file (CASE.toml: `case = "NAME"` and a `[set]` table of KEY = value); or use --case.
     pub case_file: Option<PathBuf>,
     /// A built-in case: hydrostatic, elliptic-drop, dambreak, seiche, solitary-tank,
-    /// cnoidal-tank, plane-beach, synolakis, profile.
+    /// cnoidal-tank, cnoidal-channel (periodic), plane-beach, synolakis, profile.
     #[arg(long)]
     pub case: Option<String>,
     /// Override a case parameter, KEY=VALUE (repeatable).

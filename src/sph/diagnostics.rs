@@ -35,12 +35,12 @@ pub fn diagnostics(w: &SphWorld) -> Diagnostics {
         d.rho_max_kg_m3 = d.rho_max_kg_m3.max(f.rho[i]);
         // cells from the last sort (one step old at most): pairs at the edge of the
         // support may be missed, which only lowers `pairs` by a hair
-        for (a, e) in w.grid.block(f.cell[i], &w.fstarts) {
+        for (a, e, ox) in w.grid.block(f.cell[i], &w.fstarts) {
             for j in a..e {
                 if j <= i {
                     continue;
                 }
-                let r2 = (f.x[i] - f.x[j]).powi(2) + (f.z[i] - f.z[j]).powi(2);
+                let r2 = (f.x[i] - ox - f.x[j]).powi(2) + (f.z[i] - f.z[j]).powi(2);
                 if r2 < s2 {
                     d.pairs += 1;
                     if r2 < c2 {

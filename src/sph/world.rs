@@ -215,6 +215,38 @@ impl SphWorld {
         Ok(w)
     }
 
+    /// Make the domain periodic in x over `[x_min_m, x_max_m)` (a channel without end walls: a particle leaving one end re-enters at the other,
+    /// and pairs across the ends interact through their nearest images). The x extent must
+    /// hold at least three kernel supports, and the particles (fluid and boundary) must be
+    /// laid out periodically by the caller: spacing that divides the period.
+    pub fn with_periodic_x(mut self, x_min_m: f64, x_max_m: f64) -> Result<Self, SphError> {
+        let g = &self.grid;
+        let (x0, x1) = (x_min_m, x_max_m);
+        let grid = super::neighbours::CellGrid::periodic_x(
+            x0,
+            x1,
+            g.z_min,
+            g.z_max(),
+            2.0 * self.consts.h,
+        )
+        .ok_or_else(|| {
+            SphError::invalid(
+                "domain",
+                format!(
+                    "a periodic domain {:.4} m long must hold at least three kernel supports ({:.4} m)",
+                    x1 - x0,
+                    6.0 * self.consts.h
+                ),
+            )
+        })?;
+        self.grid = grid;
+        self.bound_sorted = false;
+        self.check_state()?;
+        self.sort();
+        self.update_pressure();
+        Ok(self)
+    }
+
     /// Number of fluid particles.
     pub fn n_fluid(&self) -> usize {
         self.fluid.len()
@@ -386,9 +418,9 @@ impl SphWorld {
         par_fill(pool.as_ref(), &mut out, |i| {
             let w0 = k.w(0.0);
             let (mut num, mut den) = (w0, w0 / f.rho[i]);
-            for (a, e) in grid.block(f.cell[i], fs) {
+            for (a, e, ox) in grid.block(f.cell[i], fs) {
                 for j in a..e {
-                    let r2 = (f.x[i] - f.x[j]).powi(2) + (f.z[i] - f.z[j]).powi(2);
+                    let r2 = (f.x[i] - ox - f.x[j]).powi(2) + (f.z[i] - f.z[j]).powi(2);
                     if j == i || r2 >= c.support2 {
                         continue;
                     }

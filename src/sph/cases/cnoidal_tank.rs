@@ -136,6 +136,8 @@ pub struct CnoidalProbe {
     pub generation: Generation,
     /// Paddle stroke, m.
     pub stroke_m: f64,
+    /// The channel's period along x when the domain is periodic (`cnoidal-channel`), m.
+    pub period_m: Option<f64>,
 }
 
 /// One tracked crest: its samples `(t_s, x_m, height_m)`.
@@ -222,10 +224,37 @@ pub struct TrainSummary {
 }
 
 impl CnoidalProbe {
-    /// Crests of the current surface: `(x_m, height_m)` in x order.
+    /// Crests of the current surface: `(x_m, height_m)` in x order. In a periodic channel
+    /// the profile is continued by half a period at each end, so a crest on the seam is seen
+    /// whole; crests are reported at x in `[0, period)`.
     pub fn crests(&self, w: &SphWorld) -> Vec<(f64, f64)> {
         let dp = w.params.dp_m;
-        let prof = surface_profile(w, self.profile_x0_m, self.length_m, dp);
+        let mut prof = surface_profile(w, self.profile_x0_m, self.length_m, dp);
+        if let Some(per) = self.period_m {
+            let x_mid = self.profile_x0_m + 0.5 * per;
+            let mut ext: Vec<(f64, f64)> = prof
+                .iter()
+                .filter(|p| p.0 >= x_mid)
+                .map(|&(x, z)| (x - per, z))
+                .collect();
+            ext.extend_from_slice(&prof);
+            ext.extend(
+                prof.iter()
+                    .filter(|p| p.0 < x_mid)
+                    .map(|&(x, z)| (x + per, z)),
+            );
+            prof = ext;
+        }
+        let mut out = self.crests_of(&median3(&prof));
+        if let Some(per) = self.period_m {
+            let x0 = self.profile_x0_m;
+            out.retain(|c| c.0 >= x0 && c.0 < x0 + per);
+        }
+        out
+    }
+
+    /// Crests of a surface profile `(x_m, z_m)` (module doc), after [`median3`].
+    fn crests_of(&self, prof: &[(f64, f64)]) -> Vec<(f64, f64)> {
         let thr = self.depth_m + 0.5 * self.crest_theory_m;
         let mut out = Vec::new();
         let mut i = 0;
@@ -260,8 +289,31 @@ impl CnoidalProbe {
         out
     }
 
+    /// Rows with the crests of a periodic channel unwrapped: each crest x is moved by whole
+    /// periods into `[c t - L/2, c t - L/2 + period)`, the window that travels with the train
+    /// (crest k starts at k L in it, so none is near its edges), so tracks stay continuous.
+    fn unwrapped(&self, rows: &[Vec<f64>]) -> Vec<Vec<f64>> {
+        let Some(per) = self.period_m else {
+            return rows.to_vec();
+        };
+        rows.iter()
+            .map(|r| {
+                let mut r = r.clone();
+                let lo = self.celerity_theory_m_s * r[0] - 0.5 * self.wavelength_m;
+                let n = r.get(1).copied().unwrap_or(0.0) as usize;
+                for k in 0..n {
+                    if let Some(x) = r.get_mut(2 + 2 * k) {
+                        *x -= per * ((*x - lo) / per).floor();
+                    }
+                }
+                r
+            })
+            .collect()
+    }
+
     /// Track, select and summarise (module doc).
     pub fn summary(&self, rows: &[Vec<f64>]) -> TrainSummary {
+        let rows = &self.unwrapped(rows)[..];
         let mut tracks = link_tracks(rows, self.celerity_theory_m_s, self.wavelength_m);
         let dt_out = if rows.len() > 1 {
             (rows[rows.len() - 1][0] - rows[0][0]) / (rows.len() - 1) as f64
@@ -326,6 +378,26 @@ impl CnoidalProbe {
     }
 }
 
+/// The surface profile with each bin's height replaced by the median of it and its two
+/// neighbours. A bin one spacing wide sometimes holds no surface particle, only one that has
+/// drifted in from a neighbouring column 1-3 spacings down (measured: 3 dp under its neighbours
+/// at a crest of the periodic channel at h/dp 20); such a pit split one crest into two runs,
+/// whose tracks then stole each other's samples. The median removes single-bin pits and spikes
+/// and changes a smooth surface by at most its curvature over one bin (about 1e-3 of the crest
+/// height for these trains).
+pub fn median3(prof: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    let n = prof.len();
+    (0..n)
+        .map(|k| {
+            if k == 0 || k + 1 == n {
+                return prof[k];
+            }
+            let (a, b, c) = (prof[k - 1].1, prof[k].1, prof[k + 1].1);
+            (prof[k].0, a.max(b).min(a.min(b).max(c)))
+        })
+        .collect()
+}
+
 fn num(v: Option<f64>) -> serde_json::Value {
     v.filter(|x| x.is_finite())
         .map(serde_json::Value::from)
@@ -369,6 +441,9 @@ impl CaseProbe for CnoidalProbe {
             }
             .into(),
         );
+        if let Some(per) = self.period_m {
+            m.insert("channel_length_m".into(), per.into());
+        }
         m.insert("wave_height_m".into(), self.wave_height_m.into());
         m.insert("wavelength_m".into(), self.wavelength_m.into());
         m.insert("period_s".into(), self.period_s.into());
@@ -667,6 +742,7 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
         made_after_s: made_after,
         generation,
         stroke_m: piston.stroke_m(),
+        period_m: None,
     };
     Ok((w, Box::new(probe)))
 }
@@ -712,6 +788,7 @@ mod tests {
             made_after_s: f64::NEG_INFINITY,
             generation: Generation::Initial,
             stroke_m: 0.1,
+            period_m: None,
         };
         let s = probe.summary(&rows);
         // every crest is one track: 7 in the tank at t = 0, plus one per period (7 s / 1.18 s)

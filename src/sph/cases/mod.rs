@@ -14,6 +14,7 @@ pub mod surface_fill;
 // issue 6, h-cnoidal: piston wavemaker and the cnoidal-tank case
 
 // issue 6, beaches (breaking detection, plane beach, Synolakis, bed layer)
+pub mod cnoidal_channel;
 pub mod cnoidal_tank;
 pub mod plane_beach;
 pub mod synolakis;
@@ -314,6 +315,7 @@ pub const CASE_TABLE: &[CaseSpec] = &[
     synolakis::SPEC,
     // issue 6, h-cnoidal
     cnoidal_tank::SPEC,
+    cnoidal_channel::SPEC,
 ];
 
 /// Build a built-in case with `KEY=VALUE` overrides (solver keys of

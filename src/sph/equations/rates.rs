@@ -145,7 +145,7 @@ pub fn fluid_rate<K: Kernel>(
     let (mut gn_x, mut gn_z) = (0.0, 0.0);
 
     // fluid neighbours
-    for (a, e) in grid.block(f.cell[i], fstarts) {
+    for (a, e, ox) in grid.block(f.cell[i], fstarts) {
         let xs = &f.x[a..e];
         let n = xs.len();
         let zs = &f.z[a..a + n];
@@ -154,7 +154,7 @@ pub fn fluid_rate<K: Kernel>(
         let rs = &f.rho[a..a + n];
         let ps = &f.pt[a..a + n];
         for j in 0..n {
-            let dx = xi - xs[j];
+            let dx = xi - ox - xs[j];
             let dz = zi - zs[j];
             let r2 = dx * dx + dz * dz;
             if !(r2 < s2 && r2 > 0.0) {
@@ -236,9 +236,9 @@ pub fn fluid_rate<K: Kernel>(
 
     // boundary neighbours
     if !b.is_empty() {
-        for (a, e) in grid.block(f.cell[i], bstarts) {
+        for (a, e, ox) in grid.block(f.cell[i], bstarts) {
             for j in a..e {
-                let dx = xi - b.x[j];
+                let dx = xi - ox - b.x[j];
                 let dz = zi - b.z[j];
                 let r2 = dx * dx + dz * dz;
                 if !(r2 < s2 && r2 > 0.0) {
@@ -371,9 +371,9 @@ pub fn wall_power<K: Kernel>(
             continue;
         }
         let mut pj = 0.0;
-        for (s, e) in grid.block(b.cell[j], fstarts) {
+        for (s, e, ox) in grid.block(b.cell[j], fstarts) {
             for a in s..e {
-                let dx = f.x[a] - b.x[j];
+                let dx = f.x[a] + ox - b.x[j];
                 let dz = f.z[a] - b.z[j];
                 let r2 = dx * dx + dz * dz;
                 if !(r2 < c.support2 && r2 > 0.0) {
@@ -451,9 +451,9 @@ pub fn boundary_drho<K: Kernel>(
 ) -> f64 {
     let (xi, zi, ui, wi) = (b.x[i], b.z[i], b.u[i], b.w[i]);
     let mut drho = 0.0;
-    for (a, e) in grid.block(b.cell[i], fstarts) {
+    for (a, e, ox) in grid.block(b.cell[i], fstarts) {
         for j in a..e {
-            let dx = xi - f.x[j];
+            let dx = xi - ox - f.x[j];
             let dz = zi - f.z[j];
             let r2 = dx * dx + dz * dz;
             if !(r2 < c.support2 && r2 > 0.0) {

@@ -27,9 +27,9 @@ pub fn sps_tau<K: Kernel>(
 ) -> [f64; 3] {
     let (xi, zi, ui, wi) = (f.x[i], f.z[i], f.u[i], f.w[i]);
     let (mut gxx, mut gxz, mut gzx, mut gzz) = (0.0, 0.0, 0.0, 0.0);
-    for (a, e) in grid.block(f.cell[i], fstarts) {
+    for (a, e, ox) in grid.block(f.cell[i], fstarts) {
         for j in a..e {
-            let dx = xi - f.x[j];
+            let dx = xi - ox - f.x[j];
             let dz = zi - f.z[j];
             let r2 = dx * dx + dz * dz;
             if !(r2 < support2 && r2 > 0.0) {

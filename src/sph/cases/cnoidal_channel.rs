@@ -1,0 +1,139 @@
+//! `cnoidal-channel`: the cnoidal train of [`super::cnoidal_tank`] in a channel periodic in x,
+//! `wavelengths` wavelengths long, over a flat bed: no paddle, no absorbing zone, no ends.
+//!
+//! It checks what the tank checks (issue 6: celerity within 2 % of the stream-function
+//! celerity, interior crest heights within 5 % over 5 periods) for the propagation alone: in
+//! the tank every crest is within a few wavelengths of the paddle's near field or of the
+//! damping zone's partial reflection, and the tank holds 7 wavelengths of water, so a
+//! resolution study there costs ~3.5 times the particles of a two-wavelength channel. Here
+//! every crest is interior by construction (BRIEF section 6: in a periodic domain the train
+//! has no front or back), so the tank's choice of used crests reduces to the analysis window.
+//!
+//! Set-up: the stream-function wave ([`super::cnoidal_tank::reference_wave`], H = alpha h,
+//! wavelength L, mean depth h, no net mass flux, which is also the mean flow a closed
+//! periodic channel keeps) fills `[0, n L)` at t = 0 on particles that follow the surface
+//! ([`super::surface_fill`]), with its velocities and pressure; the bed is
+//! [`super::wall_layers`] rows of dynamic boundary particles at the spacing `n L / round(n L /
+//! dp)` (so that the lattice is periodic), with the stream function's pressure continued
+//! below the bed. The cell list wraps in x ([`crate::sph::SphWorld::with_periodic_x`]).
+//!
+//! Analysis: [`super::cnoidal_tank::CnoidalProbe`] with the crests unwrapped across the seam;
+//! the window is `[T, T + periods T]` (the first period, the adjustment of the discrete
+//! state, is left out as in the tank) and every crest is used. JSON and files as the tank's
+//! (`crest.csv`, `crests.csv`, `crest_tracks.csv`), plus `channel_length_m`.
+
+use super::cnoidal_tank::{CnoidalProbe, Generation, reference_wave};
+use super::surface_fill::fill_under_surface;
+use super::{
+    Built, CaseKeys, CaseSpec, add_wall_line, finish_ids, hydrostatic_density, sound_speed,
+    wall_layers,
+};
+use crate::sph::{ParticleSet, SphError, SphParams, SphWorld, Tait};
+use crate::waves::WaveKinematics;
+
+/// The case's registration.
+pub(super) const SPEC: CaseSpec = CaseSpec {
+    name: "cnoidal-channel",
+    keys: &["depth_m", "alpha", "wavelength_m", "wavelengths", "periods"],
+    defaults,
+    build,
+};
+
+fn defaults(p: &mut SphParams) {
+    // 20 particles over the 0.3 m depth, as the tank; t_end_s from the wave in `build`
+    p.dp_m = 0.015;
+    p.output_every_s = 0.05;
+    p.t_end_s = 0.0;
+    super::wave_defaults(p);
+}
+
+fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
+    let depth = k.positive("depth_m", 0.3)?;
+    let alpha = k.positive("alpha", 0.2)?;
+    let wl = k.positive("wavelength_m", 2.0)?;
+    let n_wl = k.positive("wavelengths", 2.0)?;
+    let periods = k.positive("periods", 5.0)?;
+    if n_wl.fract() != 0.0 {
+        return Err(SphError::invalid(
+            "wavelengths",
+            format!("a periodic channel holds a whole number of wavelengths, got {n_wl}"),
+        ));
+    }
+    let wave = reference_wave(depth, alpha, wl)?;
+    let (c, t_p) = (wave.celerity_m_s, wave.period_s);
+    let length = n_wl * wl;
+    let mut params = params;
+    let dp = params.dp_m;
+    let g = -params.gravity_m_s2[1];
+    if params.t_end_s <= 0.0 {
+        params.t_end_s = (1.0 + periods) * t_p;
+    }
+    let c0 = sound_speed(&params, (g * (depth + wave.height_m)).sqrt());
+    let eos = Tait::new(params.rho0_kg_m3, c0);
+    let rho0 = eos.rho0;
+    let surface = |x: f64| depth + wave.eta(x, 0.0);
+    let mut fluid = ParticleSet::default();
+    fill_under_surface(
+        &mut fluid,
+        0.0,
+        length,
+        dp,
+        |_| 0.0,
+        surface,
+        |x, z| {
+            let (u, w) = wave.velocity(x, z - depth, 0.0);
+            let p = rho0 * wave.pressure_over_density(x, z - depth, 0.0);
+            (u, w, eos.density(p.max(0.0)))
+        },
+    );
+    let nl = wall_layers(&params);
+    let ext = nl as f64 * dp;
+    let rho_w = |x: f64, z: f64| {
+        if z < surface(x) {
+            eos.density((rho0 * wave.pressure_over_density(x, z - depth, 0.0)).max(0.0))
+        } else {
+            hydrostatic_density(&eos, g, surface(x), z)
+        }
+    };
+    let mut bound = ParticleSet::default();
+    // the bed over exactly one period (add_wall_line spaces round(L / dp) particles evenly)
+    add_wall_line(
+        &mut bound,
+        [0.0, 0.0],
+        [length, 0.0],
+        [0.0, 1.0],
+        nl,
+        dp,
+        0,
+        rho_w,
+    );
+    finish_ids(&fluid, &mut bound);
+    let top = depth + 2.0 * wave.crest_m + 4.0 * dp;
+    let margin = 4.0 * params.h_m();
+    let dom = [0.0, length, -ext - margin, top + margin + depth];
+    let w =
+        SphWorld::new(params, fluid, bound, dom, c0, Vec::new())?.with_periodic_x(0.0, length)?;
+    // parabola window: as the tank's
+    let mut win = dp;
+    while win < 0.25 * wl && wave.crest_m - wave.eta(win, 0.0) < 0.1 * wave.height_m {
+        win += 0.1 * dp;
+    }
+    let probe = CnoidalProbe {
+        depth_m: depth,
+        wave_height_m: wave.height_m,
+        wavelength_m: wl,
+        period_s: t_p,
+        celerity_theory_m_s: c,
+        crest_theory_m: wave.crest_m,
+        window_m: win.max(2.0 * dp),
+        profile_x0_m: 0.0,
+        length_m: length,
+        interior_m: [f64::NEG_INFINITY, f64::INFINITY],
+        window_s: [t_p, (1.0 + periods) * t_p],
+        made_after_s: f64::NEG_INFINITY,
+        generation: Generation::Initial,
+        stroke_m: 0.0,
+        period_m: Some(length),
+    };
+    Ok((w, Box::new(probe)))
+}
