@@ -114,10 +114,11 @@ fn issue_6_cnoidal_train_coarse() {
     // at the stream-function celerity within a coarse band. Band: the solver's waves are off
     // by 3-5 % at 15 particles per depth (the coordinator's seiche: period -3 % at 25 layers);
     // this run measured -1.8 % (2026-12-14), 5 % keeps the coordinator's bound. At this
-    // resolution every crest's height oscillates by 10-30 % (in phase along the train: the
-    // initial state adjusting; measured [0.72, 1.11] of the start), so the heights are only
-    // checked to stay within [0.6, 1.2]: the 5 % of the issue is for the verification runs
-    // (not met yet, see the issue-6 report).
+    // resolution every crest's height changes by 10-30 % (measured [0.72, 1.11] of the start
+    // with the top-particle surface; [0.770, 1.021] with the volume surface of
+    // `crest::volume_profile`, 2026-12-14), so the heights are only checked to stay within
+    // [0.6, 1.2]: the 5 % of the issue is for the verification runs (not met yet, see the
+    // issue-6 note).
     let s = train(&[
         ("alpha", "0.4"),
         ("dp_m", "0.0375"),
@@ -254,4 +255,41 @@ fn issue_6_periodic_channel_rates_do_not_depend_on_where_the_seam_is() {
         );
         assert!((p.3 - q.3).abs() < 1e-9 * scale_d, "particle {}", p.0);
     }
+}
+
+fn channel_train(kv: &[(&str, &str)]) -> serde_json::Map<String, serde_json::Value> {
+    let mut c = channel(kv);
+    let s = run(&mut c, &RunOptions::default(), None).expect("runs");
+    eprintln!(
+        "cnoidal-channel {kv:?}: {} fluid particles, celerity error {:?}, height ratio [{:?}, {:?}], {} of {} crests used, crest {:?} m vs theory {:?} m",
+        s.particles,
+        s.scalars["celerity_error"],
+        s.scalars["crest_height_ratio_min"],
+        s.scalars["crest_height_ratio_max"],
+        s.scalars["crests_used"],
+        s.scalars["crests_tracked"],
+        s.scalars["crest_height_mean_m"],
+        s.scalars["crest_height_theory_m"],
+    );
+    s.scalars
+}
+
+#[test]
+fn issue_6_cnoidal_channel_coarse() {
+    // H/h = 0.2, two wavelengths, 7.5 particles per depth (H = 1.5 dp), two periods after the
+    // first. Each crest crosses the seam more than once: the two crests must stay two tracks
+    // (unwrapped across the ends). Celerity: the issue's 2 % (measured -0.18 %, 2026-12-14).
+    // Heights: at H = 1.5 dp the train loses energy to particle noise (about 3 % of the height
+    // per period at H/dp 2, see the issue-6 note); measured [0.847, 1.022] of the start, bound
+    // [0.8, 1.05].
+    let s = channel_train(&[("dp_m", "0.04"), ("periods", "2"), ("threads", "1")]);
+    assert_eq!(scalar(&s, "crests_tracked"), 2.0);
+    assert_eq!(scalar(&s, "crests_used"), 2.0);
+    let e = scalar(&s, "celerity_error");
+    assert!(e.abs() < 0.02, "celerity error {e}");
+    let (lo, hi) = (
+        scalar(&s, "crest_height_ratio_min"),
+        scalar(&s, "crest_height_ratio_max"),
+    );
+    assert!(lo > 0.8 && hi < 1.05, "height ratio [{lo}, {hi}]");
 }

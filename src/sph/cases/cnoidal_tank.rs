@@ -56,7 +56,7 @@
 //! (mean over used samples), `crests_tracked`, `crests_used`, `generation`, `period_s`,
 //! `wavelength_m`, `paddle_stroke_m`.
 
-use super::crest::{crest, surface_profile};
+use super::crest::{crest, volume_profile};
 use super::surface_fill::fill_under_surface;
 use super::wavemaker::{Piston, PistonDrive, PistonWall};
 use super::{
@@ -229,7 +229,7 @@ impl CnoidalProbe {
     /// whole; crests are reported at x in `[0, period)`.
     pub fn crests(&self, w: &SphWorld) -> Vec<(f64, f64)> {
         let dp = w.params.dp_m;
-        let mut prof = surface_profile(w, self.profile_x0_m, self.length_m, dp);
+        let mut prof = volume_profile(w, self.profile_x0_m, self.length_m, dp, 0.0, self.period_m);
         if let Some(per) = self.period_m {
             let x_mid = self.profile_x0_m + 0.5 * per;
             let mut ext: Vec<(f64, f64)> = prof

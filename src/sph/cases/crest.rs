@@ -30,6 +30,73 @@ pub fn surface_profile(w: &SphWorld, x0_m: f64, x1_m: f64, bin_m: f64) -> Vec<(f
         .collect()
 }
 
+/// Surface elevation over a flat bed at `bed_m` from the water's volume: `z(x) = bed +
+/// sum_i (m_i / rho_i) G(x - x_i)` on bins of width `bin_m` over `[x0_m, x1_m)`, with `G` a
+/// Gaussian of standard deviation `1.5 dp` (truncated at 4 sigma, which drops 6e-5 of it).
+/// Each particle stands for the area `m / rho` of water, so this is the depth that holds the
+/// water above each point, independent of how the particles of a column are arranged: unlike
+/// the top particle ([`surface_profile`]) it does not read a crest low where the wave has
+/// stretched columns laid out for a trough (a surface-following lattice does not travel with
+/// the wave). A sum over a lattice of column spacing <= 1.2 dp with sigma = 1.5 dp is uniform to
+/// ~exp(-2 pi^2 1.5^2 / 1.2^2) ~ 1e-13; the smoothing lowers a crest of curvature `z''` by
+/// `|z''| sigma^2 / 2` (for the study's trains at 20 particles per depth about 1 % of the crest
+/// elevation, the same at every time, so ratios of heights are unaffected). Only for
+/// single-valued surfaces (before overturning). With `period_m`, particles within 4 sigma of
+/// one end also count at the other (a periodic channel).
+pub fn volume_profile(
+    w: &SphWorld,
+    x0_m: f64,
+    x1_m: f64,
+    bin_m: f64,
+    bed_m: f64,
+    period_m: Option<f64>,
+) -> Vec<(f64, f64)> {
+    let n = (((x1_m - x0_m) / bin_m).ceil().max(1.0)) as usize;
+    let sigma = 1.5 * w.params.dp_m;
+    let reach = 4.0 * sigma;
+    let nb = (reach / bin_m).ceil() as isize;
+    // discrete normalisation of the truncated Gaussian on the bins (centred anywhere in one)
+    let g = |d: f64| (-0.5 * (d / sigma).powi(2)).exp();
+    let norm = 1.0 / ((sigma * (2.0 * std::f64::consts::PI).sqrt()) / bin_m);
+    let mut depth = vec![0.0; n];
+    let mut count = vec![0u32; n];
+    let f = &w.fluid;
+    let m = w.consts.mass;
+    let mut add = |x: f64, v: f64| {
+        let kc = ((x - x0_m) / bin_m).floor() as isize;
+        for k in (kc - nb)..=(kc + nb) {
+            if k < 0 || k >= n as isize {
+                continue;
+            }
+            let xc = x0_m + (k as f64 + 0.5) * bin_m;
+            let d = xc - x;
+            if d.abs() <= reach {
+                depth[k as usize] += v * g(d) * norm / bin_m;
+                count[k as usize] += 1;
+            }
+        }
+    };
+    for i in 0..f.len() {
+        let (x, v) = (f.x[i], m / f.rho[i]);
+        add(x, v);
+        if let Some(per) = period_m {
+            if x - x0_m < reach {
+                add(x + per, v);
+            }
+            if x1_m - x < reach {
+                add(x - per, v);
+            }
+        }
+    }
+    depth
+        .iter()
+        .zip(&count)
+        .enumerate()
+        .filter(|(_, (_, c))| **c > 0)
+        .map(|(k, (d, _))| (x0_m + (k as f64 + 0.5) * bin_m, bed_m + d))
+        .collect()
+}
+
 /// The crest of a surface profile: the highest point refined by a least-squares parabola
 /// through the points within `window_m` of it (at least three points; otherwise the highest
 /// point itself). Returns `(x_m, z_m)`.
