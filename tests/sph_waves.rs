@@ -293,3 +293,62 @@ fn issue_6_cnoidal_channel_coarse() {
     );
     assert!(lo > 0.8 && hi < 1.05, "height ratio [{lo}, {hi}]");
 }
+
+#[test]
+fn issue_6_volume_surface_of_the_initial_channel_is_the_stream_function_surface() {
+    // The channel at t = 0 holds the stream-function surface on a surface-following lattice
+    // (H/h 0.2, 20 particles per depth). The volume surface is compared with the theory's
+    // surface smoothed by the same Gaussian (sigma = 1.5 dp, truncated at 4 sigma; quadrature
+    // on the periodic wave), everywhere including across the seam:
+    // - its mean must be the water the particles hold, N dp^2 / L, to 1e-7 m (normalisation
+    //   and the periodic wrap: no volume lost or counted twice at the ends);
+    // - pointwise within 1.5 mm. The fill's columns hold whole particles and are stretched by
+    //   one common factor (1 +- dp / (2 L)) to tile the channel, with dz refitted to the depth
+    //   at the shifted centres, so a column's area per particle differs from dp^2 by up to
+    //   2 dp / L (surface_fill's own test): 0.75 % of the 0.33 m crest depth = 2.5 mm is the
+    //   bound's scale; measured below (2026-12-14: 1.2 mm, and 0.5 mm mean deficit: the last
+    //   half column that the stretch spreads over the channel).
+    let c = channel(&[("dp_m", "0.015"), ("threads", "1")]);
+    let wave = reference_wave(0.3, 0.2, 2.0).unwrap();
+    let (dp, length) = (0.015f64, 4.0f64);
+    // bins that tile the period exactly (the mean over them is then the mean over the period)
+    let nbins = (length / dp).ceil();
+    let prof = surfbreak::sph::cases::crest::volume_profile(
+        &c.world,
+        0.0,
+        length,
+        length / nbins,
+        0.0,
+        Some(length),
+    );
+    assert_eq!(prof.len() as f64, nbins);
+    let sigma = 1.5 * dp;
+    let smoothed = |x: f64| {
+        let n = 400;
+        let (mut num, mut den) = (0.0, 0.0);
+        for k in 0..=n {
+            let d = -4.0 * sigma + 8.0 * sigma * k as f64 / n as f64;
+            let g = (-0.5 * (d / sigma).powi(2)).exp();
+            num += g * wave.eta(x - d, 0.0);
+            den += g;
+        }
+        num / den
+    };
+    let held = c.world.n_fluid() as f64 * dp * dp / length;
+    let bins = prof.len() as f64;
+    let mean_z = prof.iter().map(|p| p.1).sum::<f64>() / bins;
+    assert!((mean_z - held).abs() < 1e-7, "mean {mean_z} vs held {held}");
+    let mut worst: f64 = 0.0;
+    for &(x, z) in &prof {
+        let err = (z - 0.3 - smoothed(x)).abs();
+        worst = worst.max(err);
+        assert!(
+            err < 1.5e-3,
+            "x = {x}: volume surface {z}, smoothed theory {}",
+            0.3 + smoothed(x)
+        );
+    }
+    eprintln!(
+        "volume surface: mean {mean_z:.6} m (water held {held:.6} m, still level 0.3), worst error against the smoothed theory {worst:.2e} m"
+    );
+}

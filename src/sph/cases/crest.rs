@@ -31,10 +31,13 @@ pub fn surface_profile(w: &SphWorld, x0_m: f64, x1_m: f64, bin_m: f64) -> Vec<(f
 }
 
 /// Surface elevation over a flat bed at `bed_m` from the water's volume: `z(x) = bed +
-/// sum_i (m_i / rho_i) G(x - x_i)` on bins of width `bin_m` over `[x0_m, x1_m)`, with `G` a
-/// Gaussian of standard deviation `1.5 dp` (truncated at 4 sigma, which drops 6e-5 of it).
-/// Each particle stands for the area `m / rho` of water, so this is the depth that holds the
-/// water above each point, independent of how the particles of a column are arranged: unlike
+/// sum_i (m_i / rho0) G(x - x_i)` on bins of width `bin_m` over `[x0_m, x1_m)`, with `G` a
+/// Gaussian of standard deviation `1.5 dp` (truncated at 4 sigma, each particle's weights
+/// normalised on the bins, so the profile holds exactly the particles' volume).
+/// Each particle stands for the area `m / rho0 = dp^2` of water (the lattice is laid out at
+/// that area per particle; `m / rho` would read a column low by the weak compressibility's
+/// mean `p / (rho c0^2)`, 0.5 % of the depth at Mach 0.1, which the positions do not show), so
+/// this is the depth that holds the water above each point, independent of how the particles of a column are arranged: unlike
 /// the top particle ([`surface_profile`]) it does not read a crest low where the wave has
 /// stretched columns laid out for a trough (a surface-following lattice does not travel with
 /// the wave). A sum over a lattice of column spacing <= 1.2 dp with sigma = 1.5 dp is uniform to
@@ -55,29 +58,34 @@ pub fn volume_profile(
     let sigma = 1.5 * w.params.dp_m;
     let reach = 4.0 * sigma;
     let nb = (reach / bin_m).ceil() as isize;
-    // discrete normalisation of the truncated Gaussian on the bins (centred anywhere in one)
+    // the Gaussian truncated at 4 sigma; each particle's weights are normalised on the bins
+    // of its window (those outside the range included), so the profile holds exactly the
+    // particles' volume: sum_k depth_k bin = N v
     let g = |d: f64| (-0.5 * (d / sigma).powi(2)).exp();
-    let norm = 1.0 / ((sigma * (2.0 * std::f64::consts::PI).sqrt()) / bin_m);
     let mut depth = vec![0.0; n];
     let mut count = vec![0u32; n];
     let f = &w.fluid;
-    let m = w.consts.mass;
+    let v = w.consts.mass / w.params.rho0_kg_m3;
     let mut add = |x: f64, v: f64| {
         let kc = ((x - x0_m) / bin_m).floor() as isize;
+        let weight = |k: isize| {
+            let d = x0_m + (k as f64 + 0.5) * bin_m - x;
+            if d.abs() <= reach { g(d) } else { 0.0 }
+        };
+        let total: f64 = ((kc - nb)..=(kc + nb)).map(weight).sum();
         for k in (kc - nb)..=(kc + nb) {
             if k < 0 || k >= n as isize {
                 continue;
             }
-            let xc = x0_m + (k as f64 + 0.5) * bin_m;
-            let d = xc - x;
-            if d.abs() <= reach {
-                depth[k as usize] += v * g(d) * norm / bin_m;
+            let wk = weight(k);
+            if wk > 0.0 {
+                depth[k as usize] += v * wk / (total * bin_m);
                 count[k as usize] += 1;
             }
         }
     };
     for i in 0..f.len() {
-        let (x, v) = (f.x[i], m / f.rho[i]);
+        let x = f.x[i];
         add(x, v);
         if let Some(per) = period_m {
             if x - x0_m < reach {
