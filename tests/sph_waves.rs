@@ -352,3 +352,43 @@ fn issue_6_volume_surface_of_the_initial_channel_is_the_stream_function_surface(
         "volume surface: mean {mean_z:.6} m (water held {held:.6} m, still level 0.3), worst error against the smoothed theory {worst:.2e} m"
     );
 }
+
+/// The issue's cnoidal check (celerity within 2 % of the stream function, crest heights
+/// within 5 % over 5 periods after the first) on the propagation alone: one wavelength of
+/// periodic channel, 40 particles per depth, inviscid (delta-SPH density diffusion only: the
+/// wave cases' default artificial viscosity alpha = 0.01 is a kinematic viscosity
+/// alpha c0 h / 8 = 3.5e-4 m^2/s here, which by itself damps the height by 2 nu k^2 t = 4.5 %
+/// over the run). Measured on the two-wavelength channel (2026-12-14, inviscid, height per
+/// period relative to the first period): H/h 0.2: -14 % at 10 particles per depth, -10 % at
+/// 20; H/h 0.4 at 20: -8 %. The decay is the train's energy going into particle noise
+/// (it stays with delta = 0, where nothing is dissipated, and with the bed 1 m down), and it
+/// falls fast with resolution: see the issue-6 note for the 40-per-depth figures.
+fn verify_channel(alpha: &str) {
+    let s = channel_train(&[
+        ("alpha", alpha),
+        ("wavelengths", "1"),
+        ("dp_m", "0.0075"),
+        ("viscosity", "0"),
+        ("threads", "2"),
+    ]);
+    assert_eq!(scalar(&s, "crests_used"), 1.0);
+    let e = scalar(&s, "celerity_error");
+    assert!(e.abs() < 0.02, "celerity error {e}");
+    let (lo, hi) = (
+        scalar(&s, "crest_height_ratio_min"),
+        scalar(&s, "crest_height_ratio_max"),
+    );
+    assert!(lo > 0.95 && hi < 1.05, "height ratio [{lo}, {hi}]");
+}
+
+#[test]
+#[ignore = "slow: 10,700 particles for 8 s of waves (about 20 minutes on 2 threads)"]
+fn issue_6_cnoidal_channel_alpha_0_2() {
+    verify_channel("0.2");
+}
+
+#[test]
+#[ignore = "slow: 11,000 particles for 7 s of waves (about 20 minutes on 2 threads)"]
+fn issue_6_cnoidal_channel_alpha_0_4() {
+    verify_channel("0.4");
+}
