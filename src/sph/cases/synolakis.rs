@@ -24,8 +24,22 @@
 //! columns; where the simulated beach is dry, eta is the bed); the maximum run-up against the
 //! laboratory R/d at this H/d from a least-squares power law `R/d = a (H/d)^b` through the
 //! laboratory points with 0.2 <= H/d <= 0.45 (all breaking waves).
+//!
+//! Run-up here is the bed elevation above still water at the **tongue tip** ([`tongue_tip`]):
+//! the shoreward-most fluid particle lying on the beach (within [`WET_DP`] spacings of the bed
+//! face) that has at least one other fluid particle within the kernel support 2h. The
+//! laboratory run-up is the highest point the water's edge reaches; in SPH the swash is a film
+//! thinner than a particle (the lab's tongue at t* = 30 is ~0.05 d thick, half a spacing at
+//! d/10), so it breaks into clumps of two to seven particles some 10-30 spacings apart riding
+//! ~2.2 dp over the bed face, and the leading clump is the water's edge. A lone particle is
+//! taken for a droplet; one more than `WET_DP` spacings over the bed is spray. The beach cases'
+//! shoreline ([`super::breaking`]: the last wet bin before a dry gap of 12 spacings) stops at
+//! the first gap between clumps, which at d/15 cuts the run-up from 0.377 d to 0.279 d and makes
+//! it jump between clumps from one output to the next (measured, session 4); with the gap rule
+//! dropped the run-up rises and falls smoothly through its maximum, and neither the neighbour
+//! requirement nor a wet band of 3.5 dp instead of 2.5 dp changes it at d/10 or d/15.
 
-use super::breaking::col;
+use super::breaking::{WET_DP, col};
 use super::plane_beach::{BeachLayout, BeachProbe, beach_top_m, build_beach};
 use super::{Built, CaseKeys, CaseProbe, CaseSpec};
 use crate::sph::{SphError, SphParams, SphWorld};
@@ -113,6 +127,45 @@ pub fn profile_rms(lab: &[(f64, f64)], sim: impl Fn(f64) -> Option<f64>) -> (f64
     }
 }
 
+/// The tongue tip's x (m) of fluid points `[x, z]` (module docs): the shoreward-most point
+/// with `x >= x_start_m` and `z - bed(x) <= WET_DP dp_m` that has another fluid point within
+/// `support_m` (the kernel support 2h). `None` when no point qualifies.
+pub fn tongue_tip(
+    fluid: &[[f64; 2]],
+    bed: impl Fn(f64) -> f64,
+    x_start_m: f64,
+    dp_m: f64,
+    support_m: f64,
+) -> Option<f64> {
+    let mut by_x: Vec<[f64; 2]> = fluid
+        .iter()
+        .filter(|p| p[0] >= x_start_m - support_m)
+        .copied()
+        .collect();
+    by_x.sort_by(|a, b| a[0].total_cmp(&b[0]));
+    let r2 = support_m * support_m;
+    for (i, p) in by_x.iter().enumerate().rev() {
+        if p[0] < x_start_m {
+            break;
+        }
+        if p[1] - bed(p[0]) > WET_DP * dp_m {
+            continue;
+        }
+        let lo = by_x.partition_point(|q| q[0] < p[0] - support_m);
+        let hi = by_x.partition_point(|q| q[0] <= p[0] + support_m);
+        let near = (lo..hi).any(|j| {
+            j != i && {
+                let (dx, dz) = (by_x[j][0] - p[0], by_x[j][1] - p[1]);
+                dx * dx + dz * dz < r2
+            }
+        });
+        if near {
+            return Some(p[0]);
+        }
+    }
+    None
+}
+
 /// The Synolakis probe: the beach rows plus the profile comparison at t* = 15 and 20.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SynolakisProbe {
@@ -170,6 +223,20 @@ impl CaseProbe for SynolakisProbe {
 
     fn observe(&self, w: &SphWorld) -> Option<Vec<f64>> {
         let mut r = self.beach.tracker.row(w);
+        // the shoreline and run-up of the tongue tip (module docs)
+        let f = &w.fluid;
+        let pts: Vec<[f64; 2]> = (0..f.len()).map(|i| [f.x[i], f.z[i]]).collect();
+        let t = &self.beach.tracker;
+        if let Some(x) = tongue_tip(
+            &pts,
+            |x| t.bed_at(x),
+            t.shore_start_x_m,
+            w.params.dp_m,
+            2.0 * w.params.h_m(),
+        ) {
+            r[col::SHORE_X] = x;
+            r[col::RUNUP] = t.bed_at(x) - t.still_level_m;
+        }
         let ts = w.t_s / self.t_scale_s;
         let half = 0.5 * w.params.output_every_s / self.t_scale_s;
         let mut extra = [f64::NAN, f64::NAN, 0.0];
@@ -329,5 +396,46 @@ mod tests {
         let (rms, n) = profile_rms(&[(1.0, 0.1), (2.0, 0.2)], |x| Some(0.1 * x + 0.03));
         assert_eq!(n, 2);
         assert!((rms - 0.03).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_tongue_tip_is_the_leading_clump_on_the_bed_past_gaps_droplets_and_spray() {
+        // a 1:20 beach from x = 1 m, still level 0.15 m (still shoreline x = 4), dp = 0.01 m,
+        // support 2h = 0.04 m
+        let (dp, sup) = (0.01, 0.04);
+        let bed = |x: f64| ((x - 1.0) / 20.0).max(0.0);
+        let mut pts = Vec::new();
+        // the sea: columns up to the still level, the last one short of the shoreline
+        let mut x = 0.5;
+        while x < 3.9 {
+            let mut z = bed(x) + 0.5 * dp;
+            while z < 0.15 {
+                pts.push([x, z]);
+                z += dp;
+            }
+            x += dp;
+        }
+        let on_bed = |x: f64| [x, bed(x) + 2.2 * dp];
+        // the swash: clumps 40 and 30 spacings apart riding 2.2 dp over the bed
+        for k in 0..3 {
+            pts.push(on_bed(4.3 + 0.5 * dp * k as f64));
+        }
+        pts.push(on_bed(4.6));
+        pts.push(on_bed(4.6 + 0.9 * dp));
+        // a lone droplet on the bed and a pair of spray particles 5 dp over it, further up
+        pts.push(on_bed(5.0));
+        pts.push([5.3, bed(5.3) + 5.0 * dp]);
+        pts.push([5.3 + 0.5 * dp, bed(5.3) + 5.0 * dp]);
+        let tip = tongue_tip(&pts, bed, 1.0, dp, sup).unwrap();
+        assert!((tip - (4.6 + 0.9 * dp)).abs() < 1e-12, "{tip}");
+        // run-up of that tip: (4.609 - 1) / 20 - 0.15 = 0.03045 m
+        assert!((bed(tip) - 0.15 - 0.03045).abs() < 1e-12);
+        // without the swash, the sea's last column (x = 3.89, in the clump of its lattice)
+        let sea: Vec<[f64; 2]> = pts.iter().filter(|p| p[0] < 4.0).copied().collect();
+        let tip = tongue_tip(&sea, bed, 1.0, dp, sup).unwrap();
+        assert!(tip > 3.88 && tip < 3.9, "{tip}");
+        // the lone droplet alone, or nothing past the start: no tip
+        assert_eq!(tongue_tip(&[on_bed(5.0)], bed, 1.0, dp, sup), None);
+        assert_eq!(tongue_tip(&sea, bed, 4.0, dp, sup), None);
     }
 }
