@@ -26,18 +26,44 @@
 //! laboratory points with 0.2 <= H/d <= 0.45 (all breaking waves).
 //!
 //! Run-up here is the bed elevation above still water at the **tongue tip** ([`tongue_tip`]):
-//! the shoreward-most fluid particle lying on the beach (within [`WET_DP`] spacings of the bed
-//! face) that has at least one other fluid particle within the kernel support 2h. The
-//! laboratory run-up is the highest point the water's edge reaches; in SPH the swash is a film
-//! thinner than a particle (the lab's tongue at t* = 30 is ~0.05 d thick, half a spacing at
-//! d/10), so it breaks into clumps of two to seven particles some 10-30 spacings apart riding
-//! ~2.2 dp over the bed face, and the leading clump is the water's edge. A lone particle is
-//! taken for a droplet; one more than `WET_DP` spacings over the bed is spray. The beach cases'
+//! the shoreward-most fluid particle lying on the beach (within [`wet_band_m`], the larger of
+//! [`WET_DP`] spacings and 1.5 h, of the bed face) that has at least one other fluid particle
+//! within the kernel support 2h. The laboratory run-up is the highest point the water's edge
+//! reaches. In SPH the swash is a film thinner than a particle (the lab's tongue at t* = 30 is
+//! ~0.05 d thick, half a spacing at d/10), so it breaks into clumps of two to ten particles
+//! (often collapsed onto one point by the negative pressure of the film) some 10-40 spacings
+//! apart, riding about 1.15 h over the bed face (measured median 2.3-2.4 dp at h = 2 dp, 1.7 dp
+//! at h = 1.5 dp; a tenth of the d/20 swash particles ride above 2.47 dp, hence a band of
+//! 1.5 h rather than the beach cases' 2.5 dp), and the leading clump is the water's edge. A
+//! lone particle is taken for a droplet; one above the band is spray. The beach cases'
 //! shoreline ([`super::breaking`]: the last wet bin before a dry gap of 12 spacings) stops at
-//! the first gap between clumps, which at d/15 cuts the run-up from 0.377 d to 0.279 d and makes
-//! it jump between clumps from one output to the next (measured, session 4); with the gap rule
-//! dropped the run-up rises and falls smoothly through its maximum, and neither the neighbour
-//! requirement nor a wet band of 3.5 dp instead of 2.5 dp changes it at d/10 or d/15.
+//! the first gap between clumps: it reads 0.279 d instead of 0.377 d at d/15 and 0.36 d
+//! instead of 0.50 d at d/20, and jumps between clumps from one output to the next. With no
+//! gap rule the run-up rises and falls smoothly through its maximum (every output, 0.5 t*),
+//! and the maximum does not change (measured at d/10 to d/25, session 4) with a wet band of
+//! 3.5 dp, or with the edge taken as the last 5-20 cm window holding a film of 0.5-2 mm; it
+//! drops by at most 6 % when the tip needs 5 neighbours instead of 1.
+//!
+//! Resolution (session 4; RMS/d at t* = 15 and 20, maximum R/d against the lab's 0.545):
+//!
+//! | d/dp | h/dp | particles | RMS t*15 | RMS t*20 | R/d | breaker |
+//! |---|---|---|---|---|---|---|
+//! | 10 | 2 | 2,297 | 0.019 | 0.041 | 0.182 | none detected |
+//! | 15 | 2 | 5,171 | 0.015 | 0.031 | 0.377 | spilling |
+//! | 20 | 2 | 9,196 | 0.014 | 0.043 | 0.504 | plunging |
+//! | 15 | 1.5 | 5,171 | 0.017 | 0.026 | 0.425 | spilling |
+//! | 20 | 1.5 | 9,196 | 0.013 | 0.030 | 0.533 | spilling |
+//! | 25 | 1.5 | 14,369 | 0.012 | 0.036 | 0.701 | plunging |
+//!
+//! The run-up does not converge: it crosses the lab value near d/20 and overshoots at d/25.
+//! Its maximum comes from the leading clumps, which climb ballistically (decelerating at
+//! g sin(beta), measured at d/25 from t* = 30 to 46.5): the free-slip bed of the wave cases
+//! has no friction on the swash, whose lab film is friction-dominated, while at coarse
+//! resolution the film's ~1.15 h hover over the bed and the missing shallow wedge hold it
+//! back. The t* = 20 profile is the breaking front; its RMS comes mostly from a lead of
+//! 0.1-0.3 d of the simulated front (with the simulated profile moved back by it the RMS is
+//! 0.017-0.020 d, and more than 0.8 d away from the front it is 0.012-0.015 d, at d/15 to
+//! d/25; the t* = 15 profile needs no shift).
 
 use super::breaking::{WET_DP, col};
 use super::plane_beach::{BeachLayout, BeachProbe, beach_top_m, build_beach};
@@ -128,13 +154,13 @@ pub fn profile_rms(lab: &[(f64, f64)], sim: impl Fn(f64) -> Option<f64>) -> (f64
 }
 
 /// The tongue tip's x (m) of fluid points `[x, z]` (module docs): the shoreward-most point
-/// with `x >= x_start_m` and `z - bed(x) <= WET_DP dp_m` that has another fluid point within
+/// with `x >= x_start_m` and `z - bed(x) <= wet_m` that has another fluid point within
 /// `support_m` (the kernel support 2h). `None` when no point qualifies.
 pub fn tongue_tip(
     fluid: &[[f64; 2]],
     bed: impl Fn(f64) -> f64,
     x_start_m: f64,
-    dp_m: f64,
+    wet_m: f64,
     support_m: f64,
 ) -> Option<f64> {
     let mut by_x: Vec<[f64; 2]> = fluid
@@ -148,7 +174,7 @@ pub fn tongue_tip(
         if p[0] < x_start_m {
             break;
         }
-        if p[1] - bed(p[0]) > WET_DP * dp_m {
+        if p[1] - bed(p[0]) > wet_m {
             continue;
         }
         let lo = by_x.partition_point(|q| q[0] < p[0] - support_m);
@@ -164,6 +190,12 @@ pub fn tongue_tip(
         }
     }
     None
+}
+
+/// The wet band of the tongue tip over the bed face (module docs): the larger of `WET_DP`
+/// spacings and 1.5 h, m.
+pub fn wet_band_m(p: &SphParams) -> f64 {
+    (WET_DP * p.dp_m).max(1.5 * p.h_m())
 }
 
 /// The Synolakis probe: the beach rows plus the profile comparison at t* = 15 and 20.
@@ -231,7 +263,7 @@ impl CaseProbe for SynolakisProbe {
             &pts,
             |x| t.bed_at(x),
             t.shore_start_x_m,
-            w.params.dp_m,
+            wet_band_m(&w.params),
             2.0 * w.params.h_m(),
         ) {
             r[col::SHORE_X] = x;
@@ -403,6 +435,16 @@ mod tests {
         // a 1:20 beach from x = 1 m, still level 0.15 m (still shoreline x = 4), dp = 0.01 m,
         // support 2h = 0.04 m
         let (dp, sup) = (0.01, 0.04);
+        // the wet band at h = 2 dp: 3 dp
+        let mut p = SphParams {
+            dp_m: dp,
+            ..SphParams::default()
+        };
+        p.h_over_dp = 2.0;
+        let wet = wet_band_m(&p);
+        assert!((wet - 3.0 * dp).abs() < 1e-15);
+        p.h_over_dp = 1.5;
+        assert!((wet_band_m(&p) - WET_DP * dp).abs() < 1e-15);
         let bed = |x: f64| ((x - 1.0) / 20.0).max(0.0);
         let mut pts = Vec::new();
         // the sea: columns up to the still level, the last one short of the shoreline
@@ -422,20 +464,20 @@ mod tests {
         }
         pts.push(on_bed(4.6));
         pts.push(on_bed(4.6 + 0.9 * dp));
-        // a lone droplet on the bed and a pair of spray particles 5 dp over it, further up
+        // a lone droplet on the bed and a pair of spray particles 3.5 dp over it, further up
         pts.push(on_bed(5.0));
-        pts.push([5.3, bed(5.3) + 5.0 * dp]);
-        pts.push([5.3 + 0.5 * dp, bed(5.3) + 5.0 * dp]);
-        let tip = tongue_tip(&pts, bed, 1.0, dp, sup).unwrap();
+        pts.push([5.3, bed(5.3) + 3.5 * dp]);
+        pts.push([5.3 + 0.5 * dp, bed(5.3) + 3.5 * dp]);
+        let tip = tongue_tip(&pts, bed, 1.0, wet, sup).unwrap();
         assert!((tip - (4.6 + 0.9 * dp)).abs() < 1e-12, "{tip}");
         // run-up of that tip: (4.609 - 1) / 20 - 0.15 = 0.03045 m
         assert!((bed(tip) - 0.15 - 0.03045).abs() < 1e-12);
         // without the swash, the sea's last column (x = 3.89, in the clump of its lattice)
         let sea: Vec<[f64; 2]> = pts.iter().filter(|p| p[0] < 4.0).copied().collect();
-        let tip = tongue_tip(&sea, bed, 1.0, dp, sup).unwrap();
+        let tip = tongue_tip(&sea, bed, 1.0, wet, sup).unwrap();
         assert!(tip > 3.88 && tip < 3.9, "{tip}");
         // the lone droplet alone, or nothing past the start: no tip
-        assert_eq!(tongue_tip(&[on_bed(5.0)], bed, 1.0, dp, sup), None);
-        assert_eq!(tongue_tip(&sea, bed, 4.0, dp, sup), None);
+        assert_eq!(tongue_tip(&[on_bed(5.0)], bed, 1.0, wet, sup), None);
+        assert_eq!(tongue_tip(&sea, bed, 4.0, wet, sup), None);
     }
 }
