@@ -229,6 +229,9 @@ fn issue_6_synolakis_profiles_and_runup() {
     //   d/15, h = 1.5 dp: 0.017, 0.026, 0.425 (-22 %)  spilling
     //   d/20, h = 1.5 dp: 0.013, 0.0298, 0.533 (-2.3 %) spilling   <- this test
     //   d/25, h = 1.5 dp: 0.012, 0.036, 0.701 (+29 %)  plunging
+    // and with the bed viscosity (visco_bound_factor = 1) at h = 1.5 dp: d/15 0.017, 0.018,
+    // 0.317; d/20 0.013, 0.016, 0.451 (-17 %); d/25 0.010, 0.018, 0.688 (+26 %; 0.489 when the
+    // tip needs 5 neighbours).
     // The t* = 20 profile is the breaking front, where a lead of 0.1-0.3 d of the simulated
     // front gives most of the RMS: it passes here by 0.0002 d. The run-up keeps rising with
     // resolution: the leading swash clumps climb ballistically on the free-slip bed (no friction

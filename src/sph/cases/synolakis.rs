@@ -41,8 +41,9 @@
 //! instead of 0.50 d at d/20, and jumps between clumps from one output to the next. With no
 //! gap rule the run-up rises and falls smoothly through its maximum (every output, 0.5 t*),
 //! and the maximum does not change (measured at d/10 to d/25, session 4) with a wet band of
-//! 3.5 dp, or with the edge taken as the last 5-20 cm window holding a film of 0.5-2 mm; it
-//! drops by at most 6 % when the tip needs 5 neighbours instead of 1.
+//! 3.5 dp, or with the edge taken as the last 5-20 cm window holding a film of 0.5-2 mm; on
+//! the free-slip bed it drops by at most 6 % when the tip needs 5 neighbours instead of 1
+//! (but see the bed-viscosity run at d/25 below).
 //!
 //! Resolution (session 4; RMS/d at t* = 15 and 20, maximum R/d against the lab's 0.545):
 //!
@@ -54,13 +55,21 @@
 //! | 15 | 1.5 | 5,171 | 0.017 | 0.026 | 0.425 | spilling |
 //! | 20 | 1.5 | 9,196 | 0.013 | 0.030 | 0.533 | spilling |
 //! | 25 | 1.5 | 14,369 | 0.012 | 0.036 | 0.701 | plunging |
+//! | 15 | 1.5, bed viscosity | 5,171 | 0.017 | 0.018 | 0.317 | spilling |
+//! | 20 | 1.5, bed viscosity | 9,196 | 0.013 | 0.016 | 0.451 | spilling |
+//! | 25 | 1.5, bed viscosity | 14,369 | 0.010 | 0.018 | 0.688 (0.489 with 5 neighbours) | spilling |
 //!
+//! ("bed viscosity": `visco_bound_factor = 1`, the artificial viscosity on wall pairs, which
+//! the wave cases switch off.) CPU time on 1 thread: 67 s at d/10, 180-230 s at d/15,
+//! 430-540 s at d/20, 860-890 s at d/25.
 //! The run-up does not converge: it crosses the lab value near d/20 and overshoots at d/25.
 //! Its maximum comes from the leading clumps, which climb ballistically (decelerating at
 //! g sin(beta), measured at d/25 from t* = 30 to 46.5): the free-slip bed of the wave cases
 //! has no friction on the swash, whose lab film is friction-dominated, while at coarse
 //! resolution the film's ~1.15 h hover over the bed and the missing shallow wedge hold it
-//! back. The t* = 20 profile is the breaking front; its RMS comes mostly from a lead of
+//! back. The bed viscosity brings the t* = 20 front onto the lab's and makes the tip a
+//! coherent film up to d/20 (the maximum within 2 % for 1 to 8 neighbours), but at d/25 a
+//! clump of at most five particles again slides 0.2 d higher than the film behind it. The t* = 20 profile is the breaking front; its RMS comes mostly from a lead of
 //! 0.1-0.3 d of the simulated front (with the simulated profile moved back by it the RMS is
 //! 0.017-0.020 d, and more than 0.8 d away from the front it is 0.012-0.015 d, at d/15 to
 //! d/25; the t* = 15 profile needs no shift).
