@@ -362,7 +362,11 @@ fn issue_6_volume_surface_of_the_initial_channel_is_the_stream_function_surface(
 /// period relative to the first period): H/h 0.2: -14 % at 10 particles per depth, -10 % at
 /// 20; H/h 0.4 at 20: -8 %. The decay is the train's energy going into particle noise
 /// (it stays with delta = 0, where nothing is dissipated, and with the bed 1 m down), and it
-/// falls fast with resolution: see the issue-6 note for the 40-per-depth figures.
+/// falls fast with resolution. H/h 0.2 here (2026-12-14, 10,651 particles, 1 thread, 19 min
+/// CPU): celerity -0.08 %; the height per period (mean over each period) 0.0312, 0.0312,
+/// 0.0305, 0.0303, 0.0301 m (-3.5 % over the 5 periods), but single samples range over
+/// [0.929, 1.016] of the start (the crest's jitter, about +-1.5 %, on top of the decay): fails
+/// the 5 % band on the samples by 2 %. H/h 0.4 at this resolution: not run yet.
 fn verify_channel(alpha: &str) {
     let s = channel_train(&[
         ("alpha", alpha),
