@@ -261,11 +261,13 @@ fn channel_train(kv: &[(&str, &str)]) -> serde_json::Map<String, serde_json::Val
     let mut c = channel(kv);
     let s = run(&mut c, &RunOptions::default(), None).expect("runs");
     eprintln!(
-        "cnoidal-channel {kv:?}: {} fluid particles, celerity error {:?}, height ratio [{:?}, {:?}], {} of {} crests used, crest {:?} m vs theory {:?} m",
+        "cnoidal-channel {kv:?}: {} fluid particles, celerity error {:?}, height ratio [{:?}, {:?}] (per period [{:?}, {:?}]), {} of {} crests used, crest {:?} m vs theory {:?} m",
         s.particles,
         s.scalars["celerity_error"],
         s.scalars["crest_height_ratio_min"],
         s.scalars["crest_height_ratio_max"],
+        s.scalars["crest_height_period_ratio_min"],
+        s.scalars["crest_height_period_ratio_max"],
         s.scalars["crests_used"],
         s.scalars["crests_tracked"],
         s.scalars["crest_height_mean_m"],
@@ -280,7 +282,7 @@ fn issue_6_cnoidal_channel_coarse() {
     // first. Each crest crosses the seam more than once: the two crests must stay two tracks
     // (unwrapped across the ends). Celerity: the issue's 2 % (measured -0.18 %, 2026-12-14).
     // Heights: at H = 1.5 dp the train loses energy to particle noise (about 3 % of the height
-    // per period at H/dp 2, see the issue-6 note); measured [0.847, 1.022] of the start, bound
+    // per period at H/dp 2, see the issue-6 note); measured [0.854, 1.021] of the start, bound
     // [0.8, 1.05].
     let s = channel_train(&[("dp_m", "0.04"), ("periods", "2"), ("threads", "1")]);
     assert_eq!(scalar(&s, "crests_tracked"), 2.0);

@@ -51,6 +51,8 @@
 //! The crest height is the crest elevation above the still-water level. JSON:
 //! `celerity_m_s` (pooled straight-line fit of position against time over the used crests,
 //! one intercept per crest), `celerity_theory_m_s` (stream function), `celerity_error`,
+//! `crest_height_period_ratio_min/max` (each crest's mean height over each whole period of its
+//! used samples over that of its first period: the decay without the sample jitter),
 //! `crest_height_ratio_min/max` (every used sample's height over its crest's height at its start,
 //! the mean of its first three used samples), `crest_height_theory_m`, `crest_height_mean_m`
 //! (mean over used samples), `crests_tracked`, `crests_used`, `generation`, `period_s`,
@@ -217,6 +219,10 @@ pub struct TrainSummary {
     pub celerity_m_s: Option<f64>,
     /// Min and max of height / start height over the used samples.
     pub height_ratio: Option<(f64, f64)>,
+    /// Min and max over the used crests of the mean height over each whole period of used
+    /// samples, over the mean over the first such period (the decay without the crest's
+    /// sample-to-sample jitter).
+    pub period_height_ratio: Option<(f64, f64)>,
     /// Mean height over the used samples, m.
     pub height_mean_m: Option<f64>,
     /// Number of used crests.
@@ -348,6 +354,7 @@ impl CnoidalProbe {
         let (mut sxy, mut sxx) = (0.0, 0.0);
         let (mut rmin, mut rmax) = (f64::INFINITY, f64::NEG_INFINITY);
         let (mut hsum, mut hn) = (0.0, 0usize);
+        let (mut pmin, mut pmax) = (f64::INFINITY, f64::NEG_INFINITY);
         for tr in tracks.iter().filter(|t| t.is_used()) {
             s.used += 1;
             let pts: Vec<(f64, f64, f64)> = tr.used.iter().map(|&i| tr.samples[i]).collect();
@@ -359,6 +366,30 @@ impl CnoidalProbe {
                 sxx += (p.0 - mt) * (p.0 - mt);
             }
             let h0 = pts[..3].iter().map(|p| p.2).sum::<f64>() / 3.0;
+            // means over whole periods from the first used sample
+            let t0 = pts[0].0;
+            let t_last = pts[pts.len() - 1].0;
+            let whole = ((t_last - t0 + 1e-9) / self.period_s).floor() as usize;
+            let means: Vec<f64> = (0..whole)
+                .filter_map(|k| {
+                    let (a, b) = (
+                        t0 + k as f64 * self.period_s,
+                        t0 + (k + 1) as f64 * self.period_s,
+                    );
+                    let v: Vec<f64> = pts
+                        .iter()
+                        .filter(|p| p.0 >= a - 1e-9 && p.0 < b - 1e-9)
+                        .map(|p| p.2)
+                        .collect();
+                    (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
+                })
+                .collect();
+            if let Some(&m0) = means.first() {
+                for m in &means {
+                    pmin = pmin.min(m / m0);
+                    pmax = pmax.max(m / m0);
+                }
+            }
             for p in &pts {
                 rmin = rmin.min(p.2 / h0);
                 rmax = rmax.max(p.2 / h0);
@@ -372,6 +403,9 @@ impl CnoidalProbe {
         if hn > 0 {
             s.height_ratio = Some((rmin, rmax));
             s.height_mean_m = Some(hsum / hn as f64);
+        }
+        if pmin.is_finite() {
+            s.period_height_ratio = Some((pmin, pmax));
         }
         s.tracks = tracks;
         s
@@ -464,6 +498,14 @@ impl CaseProbe for CnoidalProbe {
         m.insert(
             "crest_height_ratio_max".into(),
             num(s.height_ratio.map(|r| r.1)),
+        );
+        m.insert(
+            "crest_height_period_ratio_min".into(),
+            num(s.period_height_ratio.map(|r| r.0)),
+        );
+        m.insert(
+            "crest_height_period_ratio_max".into(),
+            num(s.period_height_ratio.map(|r| r.1)),
         );
         m.insert("crest_height_theory_m".into(), self.crest_theory_m.into());
         m.insert("crest_height_mean_m".into(), num(s.height_mean_m));
@@ -798,6 +840,14 @@ mod tests {
         // the height decays by 0.1 % per second: over at most 6 s of a track, <= 0.6 %
         let (lo, hi) = s.height_ratio.unwrap();
         assert!(hi <= 1.0 + 1e-3 && lo > 0.993, "{lo} {hi}");
+        // per-period means of a height decaying by 0.1 %/s: the k-th period's mean is lower
+        // than the first's by 0.001 k T / (1 - ...) ~ 0.1178 % per period (T = 1.1765 s)
+        let (plo, phi) = s.period_height_ratio.unwrap();
+        assert!((phi - 1.0).abs() < 1e-12, "{phi}");
+        assert!(
+            plo < 1.0 && plo > 1.0 - 6.0 * 0.001 * probe.period_s,
+            "{plo}"
+        );
         // used: crests with >= one period (24 samples) inside [2, 10] m within [1, 7] s
         for tr in s.tracks.iter().filter(|t| t.is_used()) {
             for &i in &tr.used {
