@@ -368,7 +368,9 @@ fn issue_6_volume_surface_of_the_initial_channel_is_the_stream_function_surface(
 /// CPU): celerity -0.08 %; the height per period (mean over each period) 0.0312, 0.0312,
 /// 0.0305, 0.0303, 0.0301 m (-3.5 % over the 5 periods), but single samples range over
 /// [0.929, 1.016] of the start (the crest's jitter, about +-1.5 %, on top of the decay): fails
-/// the 5 % band on the samples by 2 %. H/h 0.4 at this resolution: not run yet.
+/// the 5 % band on the samples by 2 %. H/h 0.4 (10,671 particles, 899 s on 2 threads): celerity
+/// -0.12 %, per period 0.0752, 0.0742, 0.0735, 0.0736, 0.0721 m (-4.1 %), samples [0.914,
+/// 1.023]: fails on the samples by 3.6 %.
 fn verify_channel(alpha: &str) {
     let s = channel_train(&[
         ("alpha", alpha),
