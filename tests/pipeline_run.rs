@@ -111,8 +111,8 @@ fn issue_9_default_pipeline_writes_every_summary_column_report_and_figures() {
         );
         assert!(h <= 0.78 * d + 1e-9, "{h} {d}");
     }
-    // The SPH scenario: the profile case is not on this branch yet, or it is: either way the
-    // row carries a status, and a failure its diagnosis.
+    // The SPH scenario (run here for 0.02 s only, so it cannot break): the row carries a
+    // status, and a failure its diagnosis.
     let srow = rows
         .iter()
         .find(|r| r[0] == sph[0].as_str().unwrap())

@@ -89,6 +89,33 @@ fn issue_6_profile_setup_is_derived_from_the_scene() {
         (n * dp * dp / area - 1.0).abs() < 0.05,
         "{n} particles for {area} m^2"
     );
+    // the analysed crest is followed on its predicted path: the window opens at the analysis
+    // start and is centred on the predicted break when the travel time has passed
+    let probe = c
+        .probe
+        .as_any()
+        .downcast_ref::<surfbreak::sph::cases::ProfileProbe>()
+        .expect("a profile probe");
+    let path = probe.tracker.crest_path.as_ref().expect("a crest path");
+    let start = json_f(&m, "analysis_start_s");
+    assert!(
+        (path.samples[0].0 - start).abs() < 0.1,
+        "{:?}",
+        path.samples[0]
+    );
+    assert!(probe.tracker.crest_range_at(start - 0.2) == probe.tracker.crest_range_m);
+    let (a, b) = probe.tracker.crest_range_at(1.9 * t + travel);
+    let x_b = s_b + json_f(&setup, "x_offset_m");
+    assert!(
+        ((a + b) / 2.0 - x_b).abs() < 1.0,
+        "window {a}..{b}, break at {x_b}"
+    );
+    // 0.4 local wavelengths sqrt(g d) T each side: neither neighbouring crest inside
+    let half = 0.4 * (g * d_b).sqrt() * t;
+    assert!(
+        ((b - a) / 2.0 - half).abs() < 0.05 * half,
+        "{a}..{b} vs {half}"
+    );
     // the JSON says why
     assert!(
         setup["start_reason"]
@@ -187,4 +214,73 @@ fn issue_6_solitary_tank_0_2() {
 #[ignore = "slow: 5,000 particles over 4.2 s, about 1 minute; cargo test --release -- --ignored sph_profile"]
 fn issue_6_solitary_tank_0_4() {
     solitary_verification("0.4", "0.03");
+}
+
+/// The default site's profile through the breaking peak of the scenario nearest the study's
+/// realistic train (the pipeline's `H2.0_T13_D90` at the standard preset's 1 m profile spacing,
+/// made here by `surfbreak run` with `scenarios = "none"`), written to `dir`.
+fn default_site_profile(dir: &std::path::Path) -> std::path::PathBuf {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let text = std::fs::read_to_string(format!("{root}/pipelines/whangamata.toml"))
+        .unwrap()
+        .replace("\"../data/", &format!("\"{root}/data/"))
+        .replace("scenarios = \"nearest\"", "scenarios = \"none\"");
+    assert!(text.contains("scenarios = \"none\""));
+    let p = dir.join("whangamata.toml");
+    std::fs::write(&p, text).unwrap();
+    let out = dir.join("out");
+    let o = crate::util::run(&[
+        "run",
+        p.to_str().unwrap(),
+        "--fidelity",
+        "standard",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", crate::util::stderr(&o));
+    out.join("H2.0_T13_D90").join("profile.csv")
+}
+
+/// Issue 6: the default site's profile with the study's realistic train (H = 2.1 m,
+/// T = 13.3 s at 8.5 m, BRIEF section 6) breaks with an overturning lip over air, which the
+/// study never achieved, and without toothpaste jets (bed layer <= 1.2 times the column's
+/// depth-averaged velocity under the crest up to the break). Run at the standard preset's
+/// set-up (10 particles per height, h = 2 dp, CFL 0.3, output every 0.25 s).
+#[test]
+#[ignore = "slow: 16,000 particles over 50 s of a 13.3 s train, about 12 minutes on 2 threads; cargo test --release -- --ignored sph_profile"]
+fn issue_6_profile_realistic_train_plunges_on_the_default_site() {
+    let dir = crate::util::temp_dir("profile-realistic");
+    let prof = default_site_profile(&dir);
+    let mut c = build_case(
+        "profile",
+        &sets(&[
+            ("profile", prof.to_str().unwrap()),
+            ("height_m", "2.1"),
+            ("period_s", "13.3"),
+            ("seaward_depth_m", "8.5"),
+            ("particles_per_height", "10"),
+            ("output_every_s", "0.25"),
+            ("cfl", "0.3"),
+            ("h_over_dp", "2"),
+        ]),
+    )
+    .expect("builds");
+    let s = run(&mut c, &RunOptions::default(), None).expect("runs");
+    let m = &s.scalars;
+    eprintln!(
+        "realistic train: {} by {:?} at x {:?} m, t {:?} s, H_b/h_b {:?}, bed layer {:?}",
+        m["breaker_type"],
+        m["break_rule"],
+        m["break_x_m"],
+        m["break_t_s"],
+        m["break_height_over_depth"],
+        m["bed_layer_ratio_max"]
+    );
+    assert_eq!(m["broke"], true);
+    assert_eq!(m["break_rule"], "overturning");
+    assert_eq!(m["breaker_type"], "plunging", "an overturning lip over air");
+    let ratio = json_f(m, "bed_layer_ratio_max");
+    assert!(ratio <= 1.2, "bed layer {ratio} of the column velocity");
+    // the analysed crest (not the one ahead): it breaks after the analysis window opens
+    assert!(json_f(m, "break_t_s") >= json_f(m, "analysis_start_s"));
 }

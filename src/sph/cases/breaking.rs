@@ -7,7 +7,9 @@
 //! the sampled `z_b(x)`, piecewise linear):
 //!
 //! - **Crest**: the highest column top (top fluid particle + dp/2 on columns one spacing wide),
-//!   refined by a parabola within `crest_window_m` ([`super::crest`]). Crest height is measured
+//!   refined by a parabola within `crest_window_m` ([`super::crest`]); when the tracker has a
+//!   [`CrestPath`], from the path's first time on only columns within its window count (a
+//!   train's analysed crest, which need not be the highest one). Crest height is measured
 //!   **above the still water level** (for a solitary wave the trough is the still level).
 //!   Crest depth is the still-water depth `still_level - z_b(x_crest)` under it.
 //! - **Front slope**: the largest drop of the column tops over two spacings shoreward of the
@@ -32,6 +34,9 @@
 //!   steeper than [`FRONT_SLOPE_BREAK`] (45 degrees: steeper than any steady wave's face, whose
 //!   limit is 30 degrees at Stokes' 120-degree crest). `break_height_m` is the crest height
 //!   above still water there, `break_depth_m` the still-water depth under the crest.
+//!   `peak_*` is the highest crest over water up to and including the break point (its time,
+//!   x, depth and height): the breaking wave height as a lab record reads it, since at the
+//!   first overturning frame the crest is already falling forward.
 //! - **Breaker type**: `plunging` when an overturning lip with air under it is seen while the
 //!   crest is over water; `spilling` when the wave breaks otherwise; `surging` when no break
 //!   is detected but the water runs up the beach; `none` otherwise. For comparison the
@@ -130,6 +135,43 @@ pub struct BreakingTracker {
     pub surface: SurfaceParams,
     /// The wave and beach for the Iribarren number, if known.
     pub reference: Option<BreakerReference>,
+    /// The predicted path of the crest being analysed: from its first time on, the crest is
+    /// searched only in the path's window (a train's tracker would otherwise take the highest
+    /// crest in the range, which on a profile can be the crest ahead).
+    pub crest_path: Option<CrestPath>,
+}
+
+/// A crest's predicted position over time, with the half width of the window it is searched in
+/// (each sample `(t_s, x_m, half_width_m)`, increasing in time; linear in between).
+#[derive(Debug, Clone, PartialEq)]
+pub struct CrestPath {
+    /// Samples `(t_s, x_m, half_width_m)`.
+    pub samples: Vec<(f64, f64, f64)>,
+}
+
+impl CrestPath {
+    /// The search window `[x0, x1]` at `t_s`, m, or `None` before the path's first time. After
+    /// its last time the last window is kept.
+    pub fn window_at(&self, t_s: f64) -> Option<(f64, f64)> {
+        let first = self.samples.first()?;
+        if t_s < first.0 {
+            return None;
+        }
+        let (x, w) = match self.samples.windows(2).find(|p| p[1].0 >= t_s) {
+            Some(p) => {
+                let f = (t_s - p[0].0) / (p[1].0 - p[0].0).max(1e-300);
+                (
+                    p[0].1 + f * (p[1].1 - p[0].1),
+                    p[0].2 + f * (p[1].2 - p[0].2),
+                )
+            }
+            None => {
+                let l = self.samples.last()?;
+                (l.1, l.2)
+            }
+        };
+        Some((x - w, x + w))
+    }
 }
 
 /// One frame's breaking measures.
@@ -166,7 +208,28 @@ impl BreakingTracker {
         boundary: &[[f64; 2]],
         dp_m: f64,
     ) -> Option<FrameBreaking> {
-        let (x0, x1) = self.crest_range_m;
+        self.measure_points_in(self.crest_range_m, fluid, boundary, dp_m)
+    }
+
+    /// The crest search range at `t_s`: the crest path's window within `crest_range_m` once the
+    /// path has started, else `crest_range_m`.
+    pub fn crest_range_at(&self, t_s: f64) -> (f64, f64) {
+        let (a, b) = self.crest_range_m;
+        match self.crest_path.as_ref().and_then(|p| p.window_at(t_s)) {
+            Some((x0, x1)) if x0.max(a) < x1.min(b) => (x0.max(a), x1.min(b)),
+            _ => (a, b),
+        }
+    }
+
+    /// [`Self::measure_points`] with the crest searched in `range_m` (m) only.
+    pub fn measure_points_in(
+        &self,
+        range_m: (f64, f64),
+        fluid: &[[f64; 2]],
+        boundary: &[[f64; 2]],
+        dp_m: f64,
+    ) -> Option<FrameBreaking> {
+        let (x0, x1) = range_m;
         let bin = dp_m;
         let n = (((x1 - x0) / bin).ceil().max(1.0)) as usize;
         let mut top = vec![f64::NEG_INFINITY; n];
@@ -293,7 +356,8 @@ impl BreakingTracker {
         let dp = w.params.dp_m;
         let mut r = vec![f64::NAN; col::N];
         r[col::T] = w.t_s;
-        if let Some(m) = self.measure_points(&pts, &walls, dp) {
+        let range = self.crest_range_at(w.t_s);
+        if let Some(m) = self.measure_points_in(range, &pts, &walls, dp) {
             r[col::CREST_X] = m.crest_x_m;
             r[col::CREST_H] = m.crest_height_m;
             r[col::CREST_DEPTH] = m.crest_depth_m;
@@ -364,6 +428,15 @@ impl BreakingTracker {
             .reduce(f64::max);
         let initial_runup = rows_ok.first().map(|r| r[col::RUNUP]);
         let break_t = brk.map(|r| r[col::T]);
+        // the highest crest over water up to the break point (the breaking wave height of a
+        // lab record: the crest at the first overturning frame is already falling forward)
+        let peak = brk.and_then(|b| {
+            rows_ok
+                .iter()
+                .filter(|r| over(r) && r[col::T] <= b[col::T] && r[col::CREST_H].is_finite())
+                .max_by(|a, b| a[col::CREST_H].total_cmp(&b[col::CREST_H]))
+                .copied()
+        });
         let ratio_max = |upto: f64| {
             rows_ok
                 .iter()
@@ -404,6 +477,10 @@ impl BreakingTracker {
             break_x_m: brk.map(|r| r[col::CREST_X]),
             break_depth_m: brk.map(|r| r[col::CREST_DEPTH]),
             break_height_m: brk.map(|r| r[col::CREST_H]),
+            peak_t_s: peak.map(|r| r[col::T]),
+            peak_x_m: peak.map(|r| r[col::CREST_X]),
+            peak_depth_m: peak.map(|r| r[col::CREST_DEPTH]),
+            peak_height_m: peak.map(|r| r[col::CREST_H]),
             breaker_type,
             overturned,
             max_front_slope: rows_ok
@@ -457,6 +534,14 @@ pub struct BreakingSummary {
     pub break_depth_m: Option<f64>,
     /// Crest height above still water at the break point, m.
     pub break_height_m: Option<f64>,
+    /// Time of the highest crest over water up to the break point, s.
+    pub peak_t_s: Option<f64>,
+    /// Its crest x, m.
+    pub peak_x_m: Option<f64>,
+    /// The still-water depth under it, m.
+    pub peak_depth_m: Option<f64>,
+    /// Its height above still water, m (the breaking wave height of a lab record).
+    pub peak_height_m: Option<f64>,
     /// `plunging`, `spilling`, `surging` or `none`.
     pub breaker_type: &'static str,
     /// Whether the surface overturned while the crest was over water.
@@ -502,6 +587,17 @@ impl BreakingSummary {
         m.insert("break_depth_m".into(), num(self.break_depth_m));
         m.insert("break_height_m".into(), num(self.break_height_m));
         m.insert("break_height_over_depth".into(), num(self.break_ratio()));
+        m.insert("peak_t_s".into(), num(self.peak_t_s));
+        m.insert("peak_x_m".into(), num(self.peak_x_m));
+        m.insert("peak_depth_m".into(), num(self.peak_depth_m));
+        m.insert("peak_height_m".into(), num(self.peak_height_m));
+        m.insert(
+            "peak_height_over_depth".into(),
+            num(self
+                .peak_height_m
+                .zip(self.peak_depth_m)
+                .map(|(h, d)| h / d)),
+        );
         m.insert("breaker_type".into(), self.breaker_type.into());
         m.insert("overturned".into(), self.overturned.into());
         m.insert("max_front_slope".into(), num(self.max_front_slope));
@@ -561,6 +657,7 @@ mod tests {
             bed_layer_half_width_m: DP,
             surface: SurfaceParams::default(),
             reference: None,
+            crest_path: None,
         }
     }
 
@@ -659,6 +756,42 @@ mod tests {
     }
 
     #[test]
+    fn a_crest_path_keeps_the_tracker_on_its_crest_when_the_one_ahead_is_higher() {
+        // two smooth humps on the still level: 0.10 m high at x = 1.0 (the analysed crest) and
+        // 0.16 m at x = 3.0 (the crest ahead, higher)
+        let hump = |x: f64, x0: f64, a: f64| a * (-((x - x0) / 0.2).powi(2)).exp();
+        let two = |x: f64, z: f64| z < 0.3 + hump(x, 1.0, 0.10) + hump(x, 3.0, 0.16);
+        let mut t = tracker();
+        let pts = fill(&t, two);
+        let bed = bed_points(&t);
+        // without a path: the highest crest, ahead
+        let m = t.measure_points(&pts, &bed, DP).unwrap();
+        assert!((m.crest_x_m - 3.0).abs() < DP, "{m:?}");
+        // a path from t = 10 s: x = 0.5 + 0.5 (t - 10) m, half width 0.8 m
+        t.crest_path = Some(CrestPath {
+            samples: vec![(10.0, 0.5, 0.8), (12.0, 1.5, 0.8)],
+        });
+        // before the path starts: the whole range
+        assert_eq!(t.crest_range_at(9.0), t.crest_range_m);
+        // at t = 11 s the window is [1.0 - 0.8, 1.0 + 0.8]: only the analysed hump
+        let (a, b) = t.crest_range_at(11.0);
+        assert!(
+            (a - 0.2).abs() < 1e-12 && (b - 1.8).abs() < 1e-12,
+            "{a} {b}"
+        );
+        let m = t.measure_points_in((a, b), &pts, &bed, DP).unwrap();
+        assert!((m.crest_x_m - 1.0).abs() < DP, "{m:?}");
+        // lattice tops + dp/2: within dp/2 of the hump's 0.10 m
+        assert!((m.crest_height_m - 0.10).abs() < 0.5 * DP, "{m:?}");
+        // after the path's end the last window stays; a window outside the range falls back
+        assert_eq!(t.crest_range_at(20.0), (0.7, 2.3));
+        t.crest_path = Some(CrestPath {
+            samples: vec![(0.0, 50.0, 1.0)],
+        });
+        assert_eq!(t.crest_range_at(1.0), t.crest_range_m);
+    }
+
+    #[test]
     fn an_overturning_lip_beyond_the_ahead_limit_is_not_this_crests() {
         // the jet of the test below, crest at x ~1.33 m; its lip (x 1.6-1.9) is 0.27-0.57 m
         // ahead of the crest: seen with no limit, not with a 0.2 m limit (the lip is then
@@ -722,6 +855,42 @@ mod tests {
         let s1 = t.summary(&rows[..1]);
         assert_eq!(s1.break_rule, Some("front-slope"));
         assert_eq!(s1.breaker_type, "spilling");
+    }
+
+    #[test]
+    fn the_peak_is_the_highest_crest_up_to_the_break_not_after_it() {
+        let t = tracker();
+        let hump = |a: f64| move |x: f64, z: f64| z < 0.3 + a * (-((x - 1.3) / 0.3).powi(2)).exp();
+        let jet = |x: f64, z: f64| {
+            z < 0.3
+                || (1.2..1.45).contains(&x) && z < 0.47
+                || (1.2..1.6).contains(&x) && z < 0.45
+                || (1.6..1.9).contains(&x) && (0.38..0.45).contains(&z)
+        };
+        let frames = [
+            (0.0, fill(&t, hump(0.10))),
+            (0.5, fill(&t, hump(0.20))),
+            (1.0, fill(&t, jet)),
+            (1.5, fill(&t, hump(0.25))),
+        ];
+        let rows = rows_of(&t, &frames);
+        let s = t.summary(&rows);
+        assert_eq!(s.break_t_s, Some(1.0));
+        // the jet's crest is 0.16 m; the frame before it 0.20 m; the 0.25 m after is not counted
+        assert!((s.break_height_m.unwrap() - 0.16).abs() < 0.5 * DP, "{s:?}");
+        assert_eq!(s.peak_t_s, Some(0.5));
+        assert!((s.peak_height_m.unwrap() - 0.20).abs() < 0.5 * DP, "{s:?}");
+        // the lattice tops are quantised to dp: the top row spans the x where the hump is
+        // within dp of its height, 1.3 +- 0.3 sqrt(dp / a) = +-0.095 m
+        assert!((s.peak_x_m.unwrap() - 1.3).abs() < 0.1, "{s:?}");
+        assert!((s.peak_depth_m.unwrap() - 0.3).abs() < 1e-9);
+        let j = s.to_json();
+        let r = j["peak_height_over_depth"].as_f64().unwrap();
+        assert!((r - s.peak_height_m.unwrap() / 0.3).abs() < 1e-12);
+        // no break, no peak
+        let s0 = t.summary(&rows[..1]);
+        assert!(!s0.broke && s0.peak_height_m.is_none());
+        assert!(s0.to_json()["peak_height_m"].is_null());
     }
 
     #[test]

@@ -198,6 +198,7 @@ pub(super) fn build_beach(
             depth_m: h,
             period_s: 2.0 * wave.half_length_m() / wave.celerity_m_s,
         }),
+        crest_path: None,
     };
     Ok((w, tracker))
 }

@@ -23,10 +23,15 @@
 //!   delays the first crest by 0.9 T), the travel time of a long wave from the piston to the
 //!   predicted break (`int dx / sqrt(g d)`), and three quarters of a period to break and
 //!   overturn.
+//! - **Which crest.** Rows before `analysis_start_s` (half a period before the analysed crest's
+//!   predicted arrival at the break) belong to the crests ahead. From then on the crest is
+//!   searched only within 0.4 local wavelengths (`sqrt(g d) T`) of the analysed crest's
+//!   predicted path (`int dx / sqrt(g d)` from the piston), so the crest ahead, which at a
+//!   coarse spacing can still be the highest one on the bar, is not taken for it.
 //!
 //! The JSON `setup` object reports every choice and why.
 
-use super::breaking::{BREAKING_HEADER, BreakerReference, BreakingTracker, col};
+use super::breaking::{BREAKING_HEADER, BreakerReference, BreakingTracker, CrestPath, col};
 use super::surface_fill::fill_under_surface;
 use super::wavemaker::{Piston, PistonDrive, PistonWall};
 use super::{
@@ -469,6 +474,27 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
             ((a - b) / 20.0).abs().max(1e-4)
         })
         .unwrap_or(1.0 / 30.0);
+    // the analysed crest nears the break a travel time after it leaves the piston: rows from
+    // half a period before then belong to it (the crests ahead are a bore on the bar by then)
+    let analysis_start_s = t_gen + travel - 0.5 * t;
+    // the analysed crest's predicted path: it leaves the piston at t_gen and travels at the
+    // long-wave speed sqrt(g d) (the speed the travel time above uses); from the analysis start
+    // it is searched within 0.4 local wavelengths sqrt(g d) T of that path, so that neither the
+    // crest ahead nor the one behind (a wavelength away) is taken for it
+    let crest_path = {
+        let mut samples = Vec::new();
+        let (mut x, mut tt) = (0.0f64, t_gen);
+        while x <= x_end {
+            let d = (-bed(x.max(0.0))).max(0.05 * h0);
+            let c = (g * d).sqrt();
+            if tt >= analysis_start_s {
+                samples.push((tt, x, (0.4 * c * t).max(10.0 * dp)));
+            }
+            x += ds;
+            tt += ds / c;
+        }
+        CrestPath { samples }
+    };
     let tracker = BreakingTracker {
         still_level_m: 0.0,
         bed: bed_pts,
@@ -486,10 +512,8 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
             depth_m: d0,
             period_s: t,
         }),
+        crest_path: Some(crest_path),
     };
-    // the analysed crest nears the break a travel time after it leaves the piston: rows from
-    // half a period before then belong to it (the crests ahead are a bore on the bar by then)
-    let analysis_start_s = t_gen + travel - 0.5 * t;
     let mut w = SphWorld::new(params, fluid, bound, dom, c0, motions)?;
     w.container = Some(Container {
         x_min: dmin - 1.0,
