@@ -356,7 +356,9 @@ impl BreakingTracker {
         let dp = w.params.dp_m;
         let mut r = vec![f64::NAN; col::N];
         r[col::T] = w.t_s;
-        let range = self.crest_range_at(w.t_s);
+        // the path's window snapped outward to the one-spacing bins of `crest_range_m`, so the
+        // column tops are the same bins with or without a path
+        let range = snap_to_bins(self.crest_range_at(w.t_s), self.crest_range_m, dp);
         if let Some(m) = self.measure_points_in(range, &pts, &walls, dp) {
             r[col::CREST_X] = m.crest_x_m;
             r[col::CREST_H] = m.crest_height_m;
@@ -504,6 +506,14 @@ impl BreakingTracker {
     pub fn scalars(&self, rows: &[Vec<f64>]) -> serde_json::Map<String, serde_json::Value> {
         self.summary(rows).to_json()
     }
+}
+
+/// `window` (m) widened to whole bins of width `bin_m` counted from `range.0`, within `range`.
+pub fn snap_to_bins(window: (f64, f64), range: (f64, f64), bin_m: f64) -> (f64, f64) {
+    let (a0, b0) = range;
+    let a = a0 + ((window.0 - a0) / bin_m).floor() * bin_m;
+    let b = a0 + ((window.1 - a0) / bin_m).ceil() * bin_m;
+    (a.max(a0), b.min(b0))
 }
 
 /// Grilli et al.'s (1997) breaker type of a slope parameter S0 (recalled bands).
@@ -891,6 +901,19 @@ mod tests {
         let s0 = t.summary(&rows[..1]);
         assert!(!s0.broke && s0.peak_height_m.is_none());
         assert!(s0.to_json()["peak_height_m"].is_null());
+    }
+
+    #[test]
+    fn a_window_snaps_outward_to_the_ranges_bins() {
+        let (a, b) = snap_to_bins((1.03, 2.01), (0.5, 7.0), 0.1);
+        assert!(
+            (a - 1.0).abs() < 1e-12 && (b - 2.1).abs() < 1e-12,
+            "{a} {b}"
+        );
+        // bins counted from the range's start, clipped to the range
+        assert_eq!(snap_to_bins((0.0, 9.0), (0.5, 7.0), 0.1), (0.5, 7.0));
+        let (a, _) = snap_to_bins((0.77, 1.0), (0.52, 7.0), 0.1);
+        assert!((a - 0.72).abs() < 1e-12, "{a}");
     }
 
     #[test]
