@@ -284,3 +284,66 @@ fn issue_6_profile_realistic_train_plunges_on_the_default_site() {
     // the analysed crest (not the one ahead): it breaks after the analysis window opens
     assert!(json_f(m, "break_t_s") >= json_f(m, "analysis_start_s"));
 }
+
+/// Issue 6's resolution study of the profile case: the pipeline's SPH scenario (H 2.0 m, T 13 s
+/// from the default site's 8.53 m end of the H2.0_T13_D90 profile) at 6, 8 and 10 particles
+/// per height with the standard preset's other keys. Measured (session 5, 2 threads; break =
+/// first overturning frame of the analysed crest, outputs every 0.25 s, in which the crest
+/// moves ~1.6 m):
+///
+/// | per height | particles | break t (s) | break x (m) | depth h_b (m) | peak H/h |
+/// |---|---|---|---|---|---|
+/// | 6 | 5,788 | 43.75 | 132.7 | 2.23 | 0.87 |
+/// | 8 | 10,298 | 42.50 | 125.3 | 2.38 | 0.95 |
+/// | 10 | 16,097 | 42.00 | 122.1 | 2.43 | 0.89 |
+/// | 12 | 23,184 | 41.75 | 120.8 | 2.45 | 0.93 |
+///
+/// The break point converges (steps 7.4, 3.2, 1.3 m: a ratio ~0.42 per step, Richardson
+/// limit ~119.9 m: 10 per height is within 2.2 m = 1.8 % of it, 12 within 0.9 m); the peak crest height scatters by +-4 % (one output in 0.25 s near the
+/// break). The test runs 6, 8 and 10 (about 25 minutes) and asserts that the steps shrink and
+/// that 8 to 10 moves the break by less than 2.5 outputs of travel (4 m).
+#[test]
+#[ignore = "slow: 6, 8 and 10 particles per height on the default site's profile, about 25 minutes on 2 threads; cargo test --release -- --ignored sph_profile"]
+fn issue_6_profile_resolution_study_converges() {
+    let dir = crate::util::temp_dir("profile-resolution");
+    let prof = default_site_profile(&dir);
+    let mut xs = Vec::new();
+    let mut depths = Vec::new();
+    for n in ["6", "8", "10"] {
+        let mut c = build_case(
+            "profile",
+            &sets(&[
+                ("profile", prof.to_str().unwrap()),
+                ("height_m", "2"),
+                ("period_s", "13"),
+                ("particles_per_height", n),
+                ("output_every_s", "0.25"),
+                ("cfl", "0.3"),
+                ("h_over_dp", "2"),
+            ]),
+        )
+        .expect("builds");
+        let s = run(&mut c, &RunOptions::default(), None).expect("runs");
+        let m = &s.scalars;
+        eprintln!(
+            "{n} per height: {} at x {:?} m, t {:?} s, depth {:?} m, peak H/h {:?}",
+            m["breaker_type"],
+            m["break_x_m"],
+            m["break_t_s"],
+            m["break_depth_m"],
+            m["peak_height_over_depth"]
+        );
+        assert_eq!(m["break_rule"], "overturning", "{n}: {m:?}");
+        assert_eq!(m["breaker_type"], "plunging", "{n}: {m:?}");
+        xs.push(json_f(m, "break_x_m"));
+        depths.push(json_f(m, "break_depth_m"));
+    }
+    let (d1, d2) = ((xs[0] - xs[1]).abs(), (xs[1] - xs[2]).abs());
+    assert!(d2 < d1, "break x {xs:?}: the steps do not shrink");
+    assert!(
+        d2 < 4.0,
+        "break x {xs:?}: 8 to 10 per height moves it {d2} m"
+    );
+    let (e1, e2) = ((depths[0] - depths[1]).abs(), (depths[1] - depths[2]).abs());
+    assert!(e2 < e1, "break depth {depths:?}: the steps do not shrink");
+}
