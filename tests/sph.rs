@@ -277,7 +277,10 @@ fn mm_z(t: f64) -> Option<f64> {
 /// KNOWN FAILURE (measured, session 2). At the study's 54 x 54 particles the simulated front is
 /// ahead of the table by 10-18 % for 1 <= T <= 3 (worst 17.8 % at T = 3.04: Z = 5.37 vs 4.56);
 /// the simulated front speed dZ/dT over 1.5 < T < 3 is 1.77 against the experiment's 1.41
-/// (shallow-water theory without resistance: 2). Checked, and ruled out as the cause:
+/// (shallow-water theory without resistance: 2). Session 5, with the front read within
+/// 0.1 a + 2.5 dp of the bed (the 0.1 a + dp of before missed the surge at a/8): 9.6-17.3 %
+/// ahead, worst at T = 2.95 (Z 5.20 vs 4.44); at a/20 (the standard preset's tradeoff row)
+/// the worst is 2.6 %: the front moves ahead as dp shrinks. Checked, and ruled out as the cause:
 /// - the front definition: the tip is a layer 2-3 particles thick; "furthest x where the layer
 ///   is at least 2 dp thick" gives the same Z to 0.2 %;
 /// - resolution: the error grows as dp shrinks (worst 14.7 % at a/36, 17.8 % at a/54, 19.7 %

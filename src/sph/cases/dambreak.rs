@@ -81,11 +81,14 @@ pub(super) fn build(
 }
 
 /// The surge front, m from the back wall: the leading edge `x + dp/2` of the foremost fluid
-/// particle within `0.1 a + dp` of the bed (REFERENCES.md 1: measure at a small fixed height).
+/// particle within `0.1 a + 2.5 dp` of the bed (REFERENCES.md 1: measure at a small fixed
+/// height; the 2.5 dp is [`super::breaking::WET_DP`]: the dynamic wall holds the water about
+/// 1.6 dp off its face, so at a/8 a limit of `0.1 a + dp` missed the whole surge tongue and
+/// read the front at the column's foot).
 pub fn front_m(w: &SphWorld, a: f64) -> f64 {
     let dp = w.params.dp_m;
     let f = &w.fluid;
-    let lim = 0.1 * a + dp;
+    let lim = 0.1 * a + super::breaking::WET_DP * dp;
     let mut front = f64::NEG_INFINITY;
     for i in 0..f.len() {
         if f.z[i] < lim {
