@@ -98,12 +98,10 @@ fn issue_6_profile_setup_is_derived_from_the_scene() {
         .expect("a profile probe");
     let path = probe.tracker.crest_path.as_ref().expect("a crest path");
     let start = json_f(&m, "analysis_start_s");
-    assert!(
-        (path.samples[0].0 - start).abs() < 0.1,
-        "{:?}",
-        path.samples[0]
-    );
-    assert!(probe.tracker.crest_range_at(start - 0.2) == probe.tracker.crest_range_m);
+    assert_eq!(path.start_s, start);
+    assert!(probe.tracker.crest_range_at(start - 0.01) == probe.tracker.crest_range_m);
+    // from the start on (even before the next path sample) the window, not the whole range
+    assert!(probe.tracker.crest_range_at(start + 1e-6) != probe.tracker.crest_range_m);
     let (a, b) = probe.tracker.crest_range_at(1.9 * t + travel);
     let x_b = s_b + json_f(&setup, "x_offset_m");
     assert!(
@@ -281,8 +279,22 @@ fn issue_6_profile_realistic_train_plunges_on_the_default_site() {
     assert_eq!(m["breaker_type"], "plunging", "an overturning lip over air");
     let ratio = json_f(m, "bed_layer_ratio_max");
     assert!(ratio <= 1.2, "bed layer {ratio} of the column velocity");
-    // the analysed crest (not the one ahead): it breaks after the analysis window opens
-    assert!(json_f(m, "break_t_s") >= json_f(m, "analysis_start_s"));
+    // the analysed crest (not the one ahead): it breaks after the analysis window opens, inside
+    // the window of its predicted path (a first version of the path opened 0.02 s late, and
+    // the row in that gap saw the ramp crest break at 154.8 m, 33.75 s)
+    let tb = json_f(m, "break_t_s");
+    assert!(tb >= json_f(m, "analysis_start_s"));
+    let probe = c
+        .probe
+        .as_any()
+        .downcast_ref::<surfbreak::sph::cases::ProfileProbe>()
+        .unwrap();
+    let (a, b) = probe.tracker.crest_range_at(tb);
+    let xb = json_f(m, "break_x_m");
+    assert!(
+        (a..=b).contains(&xb) && (a, b) != probe.tracker.crest_range_m,
+        "break at {xb} m outside the path's window {a}..{b} at {tb} s"
+    );
 }
 
 /// Issue 6's resolution study of the profile case: the pipeline's SPH scenario (H 2.0 m, T 13 s
@@ -335,6 +347,14 @@ fn issue_6_profile_resolution_study_converges() {
         );
         assert_eq!(m["break_rule"], "overturning", "{n}: {m:?}");
         assert_eq!(m["breaker_type"], "plunging", "{n}: {m:?}");
+        // the analysed crest's break: inside its path's window
+        let probe = c
+            .probe
+            .as_any()
+            .downcast_ref::<surfbreak::sph::cases::ProfileProbe>()
+            .unwrap();
+        let (a, b) = probe.tracker.crest_range_at(json_f(m, "break_t_s"));
+        assert!((a..=b).contains(&json_f(m, "break_x_m")), "{n}: {a}..{b}");
         xs.push(json_f(m, "break_x_m"));
         depths.push(json_f(m, "break_depth_m"));
     }

@@ -142,20 +142,26 @@ pub struct BreakingTracker {
 }
 
 /// A crest's predicted position over time, with the half width of the window it is searched in
-/// (each sample `(t_s, x_m, half_width_m)`, increasing in time; linear in between).
+/// (each sample `(t_s, x_m, half_width_m)`, increasing in time; linear in between), used from
+/// `start_s` on.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CrestPath {
+    /// The window applies from this time on, s.
+    pub start_s: f64,
     /// Samples `(t_s, x_m, half_width_m)`.
     pub samples: Vec<(f64, f64, f64)>,
 }
 
 impl CrestPath {
-    /// The search window `[x0, x1]` at `t_s`, m, or `None` before the path's first time. After
-    /// its last time the last window is kept.
+    /// The search window `[x0, x1]` at `t_s`, m, or `None` before `start_s`. Before the first
+    /// sample the first window is used, after the last sample the last one.
     pub fn window_at(&self, t_s: f64) -> Option<(f64, f64)> {
         let first = self.samples.first()?;
-        if t_s < first.0 {
+        if t_s < self.start_s {
             return None;
+        }
+        if t_s <= first.0 {
+            return Some((first.1 - first.2, first.1 + first.2));
         }
         let (x, w) = match self.samples.windows(2).find(|p| p[1].0 >= t_s) {
             Some(p) => {
@@ -777,12 +783,20 @@ mod tests {
         // without a path: the highest crest, ahead
         let m = t.measure_points(&pts, &bed, DP).unwrap();
         assert!((m.crest_x_m - 3.0).abs() < DP, "{m:?}");
-        // a path from t = 10 s: x = 0.5 + 0.5 (t - 10) m, half width 0.8 m
+        // a path used from t = 9.5 s, sampled from t = 10 s: x = 0.5 + 0.5 (t - 10) m, half
+        // width 0.8 m
         t.crest_path = Some(CrestPath {
+            start_s: 9.5,
             samples: vec![(10.0, 0.5, 0.8), (12.0, 1.5, 0.8)],
         });
-        // before the path starts: the whole range
+        // before the path starts: the whole range; from its start to its first sample, the
+        // first sample's window (a row just after the start must not see the whole range)
         assert_eq!(t.crest_range_at(9.0), t.crest_range_m);
+        let (a, b) = t.crest_range_at(9.6);
+        assert!(
+            (a - 0.0).abs() < 1e-12 && (b - 1.3).abs() < 1e-12,
+            "{a} {b}"
+        );
         // at t = 11 s the window is [1.0 - 0.8, 1.0 + 0.8]: only the analysed hump
         let (a, b) = t.crest_range_at(11.0);
         assert!(
@@ -796,6 +810,7 @@ mod tests {
         // after the path's end the last window stays; a window outside the range falls back
         assert_eq!(t.crest_range_at(20.0), (0.7, 2.3));
         t.crest_path = Some(CrestPath {
+            start_s: 0.0,
             samples: vec![(0.0, 50.0, 1.0)],
         });
         assert_eq!(t.crest_range_at(1.0), t.crest_range_m);

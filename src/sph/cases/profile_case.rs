@@ -490,13 +490,14 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
         while x <= x_end {
             let d = (-bed(x.max(0.0))).max(0.05 * h0);
             let c = (g * d).sqrt();
-            if tt >= analysis_start_s {
-                samples.push((tt, x, (0.4 * c * t).max(10.0 * dp)));
-            }
+            samples.push((tt, x, (0.4 * c * t).max(10.0 * dp)));
             x += ds;
             tt += ds / c;
         }
-        CrestPath { samples }
+        CrestPath {
+            start_s: analysis_start_s,
+            samples,
+        }
     };
     let tracker = BreakingTracker {
         still_level_m: 0.0,
