@@ -23,7 +23,9 @@
 //!
 //! Cost (release, one thread, a shared 2-core machine, `--time-scale 0.05 --no-scene`):
 //! draft about 30 s, standard about 5.5 min (the plane beach 257 s of it); fine about five
-//! times the standard.
+//! times the standard. At full time scale on 2 threads (session 5): the verification cases
+//! take 12 s (draft), 190 s (standard) and 1,070 s (fine: the plane beach at h/dp 32 759 s of
+//! it); the default scene 35 s (draft) and 692 s (standard), the fine scene about an hour.
 
 use std::path::Path;
 use std::time::Instant;
