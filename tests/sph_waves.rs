@@ -310,9 +310,23 @@ fn issue_6_volume_surface_of_the_initial_channel_is_the_stream_function_surface(
     //   2 dp / L (surface_fill's own test): 0.75 % of the 0.33 m crest depth = 2.5 mm is the
     //   bound's scale; measured below (2026-12-14: 1.2 mm, and 0.5 mm mean deficit: the last
     //   half column that the stretch spreads over the channel).
-    let c = channel(&[("dp_m", "0.015"), ("threads", "1")]);
+    // The same with the first crest moved to 0.3 L (`phase`): the whole state moves with it.
+    for phase in [0.0, 0.3] {
+        volume_surface_against_theory(phase);
+    }
+    let e = build_case("cnoidal-channel", &sets(&[("phase", "1")])).unwrap_err();
+    assert!(e.to_string().contains("phase"), "{e}");
+}
+
+fn volume_surface_against_theory(phase: f64) {
+    let c = channel(&[
+        ("dp_m", "0.015"),
+        ("threads", "1"),
+        ("phase", &phase.to_string()),
+    ]);
     let wave = reference_wave(0.3, 0.2, 2.0).unwrap();
     let (dp, length) = (0.015f64, 4.0f64);
+    let x0 = phase * 2.0;
     // bins that tile the period exactly (the mean over them is then the mean over the period)
     let nbins = (length / dp).ceil();
     let prof = surfbreak::sph::cases::crest::volume_profile(
@@ -331,7 +345,7 @@ fn issue_6_volume_surface_of_the_initial_channel_is_the_stream_function_surface(
         for k in 0..=n {
             let d = -4.0 * sigma + 8.0 * sigma * k as f64 / n as f64;
             let g = (-0.5 * (d / sigma).powi(2)).exp();
-            num += g * wave.eta(x - d, 0.0);
+            num += g * wave.eta(x - x0 - d, 0.0);
             den += g;
         }
         num / den
@@ -351,7 +365,7 @@ fn issue_6_volume_surface_of_the_initial_channel_is_the_stream_function_surface(
         );
     }
     eprintln!(
-        "volume surface: mean {mean_z:.6} m (water held {held:.6} m, still level 0.3), worst error against the smoothed theory {worst:.2e} m"
+        "volume surface (phase {phase}): mean {mean_z:.6} m (water held {held:.6} m, still level 0.3), worst error against the smoothed theory {worst:.2e} m"
     );
 }
 

@@ -9,7 +9,7 @@
 //! every crest is interior by construction (BRIEF section 6: in a periodic domain the train
 //! has no front or back), so the tank's choice of used crests reduces to the analysis window.
 //!
-//! Set-up: the stream-function wave ([`super::cnoidal_tank::reference_wave`], H = alpha h,
+//! Set-up (`phase`: the first crest at `phase L`, default 0): the stream-function wave ([`super::cnoidal_tank::reference_wave`], H = alpha h,
 //! wavelength L, mean depth h, no net mass flux, which is also the mean flow a closed
 //! periodic channel keeps) fills `[0, n L)` at t = 0 on particles that follow the surface
 //! ([`super::surface_fill`]), with its velocities and pressure; the bed is
@@ -34,7 +34,14 @@ use crate::waves::WaveKinematics;
 /// The case's registration.
 pub(super) const SPEC: CaseSpec = CaseSpec {
     name: "cnoidal-channel",
-    keys: &["depth_m", "alpha", "wavelength_m", "wavelengths", "periods"],
+    keys: &[
+        "depth_m",
+        "alpha",
+        "wavelength_m",
+        "wavelengths",
+        "periods",
+        "phase",
+    ],
     defaults,
     build,
 };
@@ -53,6 +60,15 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
     let wl = k.positive("wavelength_m", 2.0)?;
     let n_wl = k.positive("wavelengths", 2.0)?;
     let periods = k.positive("periods", 5.0)?;
+    // where the first crest stands at t = 0, as a fraction of the wavelength (a diagnostic: a
+    // pattern tied to the initial lattice moves with it, one tied to the channel does not)
+    let phase = k.number("phase", 0.0)?;
+    if !(0.0..1.0).contains(&phase) {
+        return Err(SphError::invalid(
+            "phase",
+            format!("a fraction of the wavelength in [0, 1), got {phase}"),
+        ));
+    }
     if n_wl.fract() != 0.0 {
         return Err(SphError::invalid(
             "wavelengths",
@@ -71,7 +87,8 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
     let c0 = sound_speed(&params, (g * (depth + wave.height_m)).sqrt());
     let eos = Tait::new(params.rho0_kg_m3, c0);
     let rho0 = eos.rho0;
-    let surface = |x: f64| depth + wave.eta(x, 0.0);
+    let x0 = phase * wl;
+    let surface = |x: f64| depth + wave.eta(x - x0, 0.0);
     let mut fluid = ParticleSet::default();
     fill_under_surface(
         &mut fluid,
@@ -81,8 +98,8 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
         |_| 0.0,
         surface,
         |x, z| {
-            let (u, w) = wave.velocity(x, z - depth, 0.0);
-            let p = rho0 * wave.pressure_over_density(x, z - depth, 0.0);
+            let (u, w) = wave.velocity(x - x0, z - depth, 0.0);
+            let p = rho0 * wave.pressure_over_density(x - x0, z - depth, 0.0);
             (u, w, eos.density(p.max(0.0)))
         },
     );
@@ -90,7 +107,7 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
     let ext = nl as f64 * dp;
     let rho_w = |x: f64, z: f64| {
         if z < surface(x) {
-            eos.density((rho0 * wave.pressure_over_density(x, z - depth, 0.0)).max(0.0))
+            eos.density((rho0 * wave.pressure_over_density(x - x0, z - depth, 0.0)).max(0.0))
         } else {
             hydrostatic_density(&eos, g, surface(x), z)
         }
