@@ -61,7 +61,11 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
     let n_wl = k.positive("wavelengths", 2.0)?;
     let periods = k.positive("periods", 5.0)?;
     // where the first crest stands at t = 0, as a fraction of the wavelength (a diagnostic: a
-    // pattern tied to the initial lattice moves with it, one tied to the channel does not)
+    // pattern tied to the initial lattice moves with it, one tied to the channel does not).
+    // KNOWN LIMITATION: the probe's unwrapping window still assumes crest k starts at k L
+    // (`CnoidalProbe::unwrapped`), so at phase 0.5 the track splits where the crest crosses
+    // the window's edge (measured: tracked to 4.55 s of 7.87 s) and the JSON ratios cover the
+    // first part only; `crests.csv` keeps every crest sample for an analysis of its own.
     let phase = k.number("phase", 0.0)?;
     if !(0.0..1.0).contains(&phase) {
         return Err(SphError::invalid(
