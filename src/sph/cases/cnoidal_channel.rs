@@ -61,11 +61,9 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
     let n_wl = k.positive("wavelengths", 2.0)?;
     let periods = k.positive("periods", 5.0)?;
     // where the first crest stands at t = 0, as a fraction of the wavelength (a diagnostic: a
-    // pattern tied to the initial lattice moves with it, one tied to the channel does not).
-    // KNOWN LIMITATION: the probe's unwrapping window still assumes crest k starts at k L
-    // (`CnoidalProbe::unwrapped`), so at phase 0.5 the track splits where the crest crosses
-    // the window's edge (measured: tracked to 4.55 s of 7.87 s) and the JSON ratios cover the
-    // first part only; `crests.csv` keeps every crest sample for an analysis of its own.
+    // pattern tied to the initial lattice moves with it, one tied to the channel does not);
+    // the probe's unwrapping window starts from it (without that, at phase 0.5 the crest sat
+    // on the window's edge and its track split at 4.55 s of 7.87 s)
     let phase = k.number("phase", 0.0)?;
     if !(0.0..1.0).contains(&phase) {
         return Err(SphError::invalid(
@@ -155,6 +153,7 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
         generation: Generation::Initial,
         stroke_m: 0.0,
         period_m: Some(length),
+        first_crest_x_m: x0,
     };
     Ok((w, Box::new(probe)))
 }

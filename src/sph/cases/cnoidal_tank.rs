@@ -140,6 +140,9 @@ pub struct CnoidalProbe {
     pub stroke_m: f64,
     /// The channel's period along x when the domain is periodic (`cnoidal-channel`), m.
     pub period_m: Option<f64>,
+    /// Where the first crest stands at t = 0 in a periodic channel, m (its `phase` L): the
+    /// unwrapping window travels with it.
+    pub first_crest_x_m: f64,
 }
 
 /// One tracked crest: its samples `(t_s, x_m, height_m)`.
@@ -296,8 +299,9 @@ impl CnoidalProbe {
     }
 
     /// Rows with the crests of a periodic channel unwrapped: each crest x is moved by whole
-    /// periods into `[c t - L/2, c t - L/2 + period)`, the window that travels with the train
-    /// (crest k starts at k L in it, so none is near its edges), so tracks stay continuous.
+    /// periods into `[x_1 + c t - L/2, x_1 + c t - L/2 + period)` (`x_1` the first crest's
+    /// start, `first_crest_x_m`), the window that travels with the train (crest k starts at
+    /// `x_1 + k L` in it, so none is near its edges), so tracks stay continuous.
     fn unwrapped(&self, rows: &[Vec<f64>]) -> Vec<Vec<f64>> {
         let Some(per) = self.period_m else {
             return rows.to_vec();
@@ -305,7 +309,8 @@ impl CnoidalProbe {
         rows.iter()
             .map(|r| {
                 let mut r = r.clone();
-                let lo = self.celerity_theory_m_s * r[0] - 0.5 * self.wavelength_m;
+                let lo = self.first_crest_x_m + self.celerity_theory_m_s * r[0]
+                    - 0.5 * self.wavelength_m;
                 let n = r.get(1).copied().unwrap_or(0.0) as usize;
                 for k in 0..n {
                     if let Some(x) = r.get_mut(2 + 2 * k) {
@@ -785,6 +790,7 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
         generation,
         stroke_m: piston.stroke_m(),
         period_m: None,
+        first_crest_x_m: 0.0,
     };
     Ok((w, Box::new(probe)))
 }
@@ -831,6 +837,7 @@ mod tests {
             generation: Generation::Initial,
             stroke_m: 0.1,
             period_m: None,
+            first_crest_x_m: 0.0,
         };
         let s = probe.summary(&rows);
         // every crest is one track: 7 in the tank at t = 0, plus one per period (7 s / 1.18 s)
@@ -857,6 +864,45 @@ mod tests {
             assert!(tr.used.len() >= 24);
         }
         assert!(s.used >= 5, "{}", s.used);
+    }
+
+    #[test]
+    fn a_channel_crest_that_starts_mid_period_stays_one_track() {
+        // one crest in a 2 m periodic channel, starting at x = 1 m (phase 0.5), reported
+        // wrapped into [0, 2) every 0.05 s for 8 s, moving at the theory's celerity plus a
+        // +-1 cm jitter (the crest finder's)
+        let (l, c) = (2.0, 1.6);
+        let rows: Vec<Vec<f64>> = (0..160)
+            .map(|k| {
+                let t = 0.05 * k as f64;
+                let jitter = 0.01 * ((k % 3) as f64 - 1.0);
+                vec![t, 1.0, (1.0 + c * t + jitter).rem_euclid(l), 0.03]
+            })
+            .collect();
+        let probe = |x1: f64| CnoidalProbe {
+            depth_m: 0.3,
+            wave_height_m: 0.06,
+            wavelength_m: l,
+            period_s: l / c,
+            celerity_theory_m_s: c,
+            crest_theory_m: 0.03,
+            window_m: 0.1,
+            profile_x0_m: 0.0,
+            length_m: l,
+            interior_m: [f64::NEG_INFINITY, f64::INFINITY],
+            window_s: [l / c, 8.0],
+            made_after_s: f64::NEG_INFINITY,
+            generation: Generation::Initial,
+            stroke_m: 0.0,
+            period_m: Some(l),
+            first_crest_x_m: x1,
+        };
+        let s = probe(1.0).summary(&rows);
+        assert_eq!(s.tracks.len(), 1, "{:?}", s.tracks.len());
+        assert!((s.celerity_m_s.unwrap() - c).abs() < 1e-3);
+        // with the window of a crest starting at 0 the crest rides its edge: the track splits
+        let s0 = probe(0.0).summary(&rows);
+        assert!(s0.tracks.len() > 1, "{}", s0.tracks.len());
     }
 
     #[test]
