@@ -293,9 +293,14 @@ fn mm_z(t: f64) -> Option<f64> {
 /// - the dry bed's wall particles at hydrostatic density (a pressure cushion under the surge)
 ///   were set to rho0: no change (0.1 %).
 ///
-/// What is left is physics the model leaves out at the experiment's 57 mm scale: bed
-/// resistance on the thin surge (Dressler 1952), surface tension and the release. This
-/// test stays as the record of that gap; it fails until a bed-friction model is added.
+/// - bed resistance (session 6, the quadratic bed law `bed_friction_cf`, which sums to
+///   `rho C_f |u| u` per metre of bed): C_f 0.003 (Blasius for a smooth bed at the surge's
+///   Reynolds numbers, 0.0025-0.004) moves the worst error from 17.3 % to 17.2 %; even 0.03
+///   gives 16.1 % and 0.1 (rougher than any lab flume) 14.0 %. At T = 1 the front is already
+///   10 % ahead, before friction can act.
+///
+/// What is left is the release (the table starts at Z 1.11 at T 0.43; the gate's lift is not
+/// modelled) and surface tension at the tip. This test stays as the record of that gap.
 #[test]
 #[ignore]
 fn issue_5_dambreak_front_martin_moyce() {

@@ -90,6 +90,14 @@ pub struct SphParams {
     pub visco_bound_factor: f64,
     /// Kinematic viscosity for the laminar model, m^2/s. Default 1e-6 (water).
     pub nu_m2_s: f64,
+    /// Quadratic bed-friction coefficient C_f of the fixed walls: a wall shear stress
+    /// `tau = rho C_f |u_t| u_t` on the tangential velocity of the water next to them
+    /// (the shallow-water bed law, BRIEF section 4's missing bed resistance), spread over the
+    /// first particle layers by the wall's kernel volume fraction (see
+    /// [`crate::sph::equations::rates`]). Scale: smooth laboratory beds 0.002-0.004
+    /// (Blasius), sand 0.005-0.01, reef 0.02-0.1. Moving walls (the paddle) carry none.
+    /// Default 0 (off).
+    pub bed_friction_cf: f64,
     /// Density diffusion. Default Fourtakas.
     pub density_diffusion: DensityDiffusion,
     /// Density diffusion coefficient delta. Default 0.1.
@@ -149,6 +157,7 @@ impl Default for SphParams {
             alpha: 0.01,
             visco_bound_factor: 1.0,
             nu_m2_s: 1e-6,
+            bed_friction_cf: 0.0,
             density_diffusion: DensityDiffusion::Fourtakas,
             delta: 0.1,
             xsph_eps: 0.0,
@@ -267,6 +276,7 @@ impl SphParams {
             "alpha" => self.alpha = nonneg(value)?,
             "visco_bound_factor" => self.visco_bound_factor = nonneg(value)?,
             "nu_m2_s" => self.nu_m2_s = nonneg(value)?,
+            "bed_friction_cf" => self.bed_friction_cf = nonneg(value)?,
             "density_diffusion" => {
                 self.density_diffusion = [
                     DensityDiffusion::None,

@@ -166,6 +166,11 @@ impl SphWorld {
                 0.0
             },
             sps: p.viscosity == ViscosityKind::LaminarSps,
+            friction_k: if p.bed_friction_cf > 0.0 {
+                p.bed_friction_cf / wall_fraction_length(p.kernel, h, p.dp_m)
+            } else {
+                0.0
+            },
             boundary: p.boundary,
             lj_d: p.lj_strength_m2_s2,
             nt_beta: p.nt_beta,
@@ -521,6 +526,17 @@ impl SphWorld {
         self.bound_sorted = false;
         self.sort();
         self.update_pressure();
+    }
+}
+
+/// [`crate::sph::equations::rates::wall_fraction_length_m`] for kernel `kind`, m.
+pub fn wall_fraction_length(kind: KernelKind, h_m: f64, dp_m: f64) -> f64 {
+    use crate::sph::equations::rates::wall_fraction_length_m as l;
+    match kind {
+        KernelKind::WendlandC2 => l(&WendlandC2::with_h(h_m), h_m, dp_m),
+        KernelKind::CubicSpline => l(&CubicSpline::with_h(h_m), h_m, dp_m),
+        KernelKind::CubicSplineTc => l(&CubicSplineTc::with_h(h_m), h_m, dp_m),
+        KernelKind::Vaughan => l(&Vaughan::with_h(h_m), h_m, dp_m),
     }
 }
 

@@ -12,6 +12,14 @@
 //! - momentum (BRIEF eq. 10): `dv_a/dt = -sum_b m_b (P_a/rho_a^2 + P_b/rho_b^2 + Pi_ab) F r_ab + g`;
 //! - Monaghan viscosity (BRIEF eq. 11, REFERENCES.md 5.3, cbar = c0 as in DualSPHysics).
 //!
+//! - bed friction (`SphParams::bed_friction_cf`): with `B_a = sum_(b fixed wall) V_b W_ab` the
+//!   wall's kernel volume fraction at particle a (1/2 on the wall's face, 0 beyond 2h) and
+//!   `n_a` along `-sum_b V_b grad_a W_ab` (out of the wall), `dv_a/dt = -(C_f / l_B) B_a |u_t| u_t`
+//!   on the tangential velocity `u_t = u_a - (u_a . n_a) n_a`. `l_B` (m, [`wall_fraction_length_m`])
+//!   is the sum of `dp B` up a column of the still-water lattice over a flat wall, so that
+//!   the forces on a column add up to the bed law's `tau = rho C_f |u_t| u_t` per metre of bed
+//!   whatever the spacing (the stress is carried by the first 2h of water, not one layer).
+//!
 //! Energy (BRIEF eq. 14): the loss rate sums, per fluid pair, `-a_ab . v_ab` of the artificial,
 //! laminar and SPS terms (halved: each pair is met twice), per wall pair `-a_ab . v_ab` of
 //! the viscous terms, and the density-diffusion work `-P/rho^2 D`. The wall power
@@ -61,6 +69,8 @@ pub struct Constants {
     pub w_dp: f64,
     /// Laminar kinematic viscosity, m^2/s (0 off).
     pub nu: f64,
+    /// Bed friction `C_f / l_B`, 1/m (0 off; see the module doc).
+    pub friction_k: f64,
     /// Whether SPS stresses are added.
     pub sps: bool,
     /// Wall model.
@@ -143,6 +153,8 @@ pub fn fluid_rate<K: Kernel>(
     let shift = c.shift;
     let (mut gc_x, mut gc_z, mut div_r) = (0.0, 0.0, 0.0);
     let (mut gn_x, mut gn_z) = (0.0, 0.0);
+    let fric = c.friction_k > 0.0;
+    let (mut fb, mut fn_x, mut fn_z) = (0.0, 0.0, 0.0);
 
     // fluid neighbours
     for (a, e, ox) in grid.block(f.cell[i], fstarts) {
@@ -248,6 +260,14 @@ pub fn fluid_rate<K: Kernel>(
                 let dw = wi - b.w[j];
                 let vr = du * dx + dw * dz;
                 let inv = 1.0 / (r2 + eta2);
+                if fric && b.group[j] == 0 {
+                    let r = r2.sqrt();
+                    let v = 1.0 / b.rho[j];
+                    fb += k.w(r) * v;
+                    let g = k.grad_factor(r) * v;
+                    fn_x += g * dx;
+                    fn_z += g * dz;
+                }
                 if shift {
                     // walls count as fluid for the concentration: no shifting into them
                     let r = r2.sqrt();
@@ -332,11 +352,29 @@ pub fn fluid_rate<K: Kernel>(
 
     let m = c.mass;
     let dterm = c.delta_coef * m * dd;
+    let (mut fx, mut fz, mut floss) = (0.0, 0.0, 0.0);
+    if fric && fb > 0.0 {
+        // fn = sum V_b F r_ab points from the wall into the water (grad_a W_ab = F r_ab)
+        let nn = (fn_x * fn_x + fn_z * fn_z).sqrt();
+        let (nx, nz) = if nn > 0.0 {
+            (fn_x / nn, fn_z / nn)
+        } else {
+            (0.0, 0.0)
+        };
+        let un = ui * nx + wi * nz;
+        let (ut, wt) = (ui - un * nx, wi - un * nz);
+        let speed = (ut * ut + wt * wt).sqrt();
+        let kf = c.friction_k * m * fb * speed;
+        fx = -kf * ut;
+        fz = -kf * wt;
+        // the force's power on the particle, -a . u = kf |u_t|^2 (the wall is fixed)
+        floss = kf * speed * speed;
+    }
     FluidRate {
-        ax: m * ax + c.g[0],
-        az: m * az + c.g[1],
+        ax: m * ax + c.g[0] + fx,
+        az: m * az + c.g[1] + fz,
         drho: m * drho + dterm,
-        loss: m * (0.5 * lv + lvb) - pti * dterm,
+        loss: m * (0.5 * lv + lvb) - pti * dterm + floss,
         sig,
         xs_x: c.xsph_eps * m * xs_x,
         xs_z: c.xsph_eps * m * xs_z,
@@ -347,6 +385,34 @@ pub fn fluid_rate<K: Kernel>(
         gn_z: m * gn_z,
         div_r: m * div_r,
     }
+}
+
+/// The bed-friction length `l_B` (m) of the module doc: `dp sum_k B(y_k)` up a column of
+/// fluid particles at `y_k = (k + 1/2) dp` over a flat wall of particles at `-(l + 1/2) dp`
+/// (the still-water lattice of the cases), `B = sum_wall dp^2 W`. The continuum's
+/// `int_0^inf B dy` is `2h/(3 pi)` for Wendland C2; the lattice sum is 14 % lower at
+/// h = 1.5 dp (the half-spacing gap at the wall face), 0.8 % at 6 dp (see the tests), and it
+/// is the lattice sum that makes a column's forces add up to the bed law.
+pub fn wall_fraction_length_m<K: Kernel>(k: &K, h_m: f64, dp_m: f64) -> f64 {
+    let support = 2.0 * h_m;
+    let n = (support / dp_m).ceil() as i64 + 1;
+    let mut sum = 0.0;
+    for kf in 0..n {
+        for lw in 0..n {
+            let dz = (kf + lw + 1) as f64 * dp_m;
+            if dz >= support {
+                continue;
+            }
+            for mx in -n..=n {
+                let dx = mx as f64 * dp_m;
+                let r = (dx * dx + dz * dz).sqrt();
+                if r < support {
+                    sum += k.w(r);
+                }
+            }
+        }
+    }
+    sum * dp_m * dp_m * dp_m
 }
 
 /// Power the forces of moving boundary particles deliver to the fluid at the walls' velocity,
@@ -464,4 +530,101 @@ pub fn boundary_drho<K: Kernel>(
         }
     }
     c.mass * drho
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sph::cases::{add_wall_line, fill_rect, finish_ids};
+    use crate::sph::kernel::WendlandC2;
+    use crate::sph::{SphParams, SphWorld};
+
+    #[test]
+    fn wall_fraction_length_tends_to_the_continuum_two_h_over_three_pi() {
+        // continuum: int_0^inf B dy = int_(z>0) z W dA = 2 int_0^2h r^2 W dr = 2h/(3 pi) for
+        // Wendland C2 (int_0^2 q^2 (1 - q/2)^4 (2q + 1) dq = 4/21). The lattice sum falls short
+        // by the half-spacing gap between the first fluid row and the wall face: -14 % at
+        // h = 1.5 dp, -7.7 % at 2 dp, -0.8 % at 6 dp (an (dp/h)^2-like approach).
+        let dp = 0.01;
+        for (h_over_dp, lo, hi) in [(1.5, -0.16, -0.12), (2.0, -0.09, -0.065), (6.0, -0.01, 0.0)] {
+            let h = h_over_dp * dp;
+            let l = wall_fraction_length_m(&WendlandC2::with_h(h), h, dp);
+            let rel = l / (2.0 * h / (3.0 * std::f64::consts::PI)) - 1.0;
+            assert!(rel > lo && rel < hi, "h/dp {h_over_dp}: {rel}");
+        }
+    }
+
+    /// A periodic channel (period 40 dp, depth 12 dp) of uniform water at rho0 (no gravity, so
+    /// the lattice is exact) over a fixed bed, all moving at (u, w); returns the world.
+    fn sliding_layer(cf: f64, u: f64, w: f64) -> SphWorld {
+        let dp = 0.005;
+        let (length, depth) = (40.0 * dp, 12.0 * dp);
+        let params = SphParams {
+            dp_m: dp,
+            h_over_dp: 1.5,
+            gravity_m_s2: [0.0, 0.0],
+            bed_friction_cf: cf,
+            visco_bound_factor: 0.0,
+            threads: 1,
+            ..SphParams::default()
+        };
+        let mut fluid = crate::sph::ParticleSet::default();
+        fill_rect(&mut fluid, 0.0, length, 0.0, depth, dp, |_, _| 1000.0);
+        for i in 0..fluid.len() {
+            fluid.u[i] = u;
+            fluid.w[i] = w;
+        }
+        let mut bound = crate::sph::ParticleSet::default();
+        add_wall_line(
+            &mut bound,
+            [0.0, 0.0],
+            [length, 0.0],
+            [0.0, 1.0],
+            crate::sph::cases::wall_layers(&params),
+            dp,
+            0,
+            |_, _| 1000.0,
+        );
+        finish_ids(&fluid, &mut bound);
+        let dom = [0.0, length, -0.05, depth + 0.05];
+        SphWorld::new(params, fluid, bound, dom, 20.0, Vec::new())
+            .unwrap()
+            .with_periodic_x(0.0, length)
+            .unwrap()
+    }
+
+    fn momentum_rate_x(w: &SphWorld) -> f64 {
+        let m = w.consts.mass;
+        (0..w.fluid.len()).map(|i| m * w.fluid.ax[i]).sum()
+    }
+
+    #[test]
+    fn bed_friction_sums_to_the_bed_law_and_its_work_is_booked() {
+        // the friction forces on the water over a bed of length L add up to -rho C_f U^2 L
+        // (the shallow-water bed law), independently of how the kernel spreads them; the
+        // difference from the frictionless run isolates them (same state, same pressures)
+        let (cf, u) = (0.004, 0.8);
+        let mut a = sliding_layer(cf, u, 0.0);
+        let mut b = sliding_layer(0.0, u, 0.0);
+        let (sa, sb) = (a.eval(), b.eval());
+        let force = momentum_rate_x(&a) - momentum_rate_x(&b);
+        let law = -1000.0 * cf * u * u * (40.0 * 0.005);
+        assert!(
+            (force / law - 1.0).abs() < 1e-9,
+            "friction force {force} N/m against the bed law {law}"
+        );
+        // the loss rate grows by the friction's power -F . U = rho C_f U^3 L
+        let extra_loss = sa.loss_w - sb.loss_w;
+        assert!((extra_loss / (-law * u) - 1.0).abs() < 1e-9, "{extra_loss}");
+        // only the tangential velocity is resisted: water moving straight off the bed feels none
+        let mut c = sliding_layer(cf, 0.0, 0.8);
+        let mut d = sliding_layer(0.0, 0.0, 0.8);
+        c.eval();
+        d.eval();
+        let m = c.consts.mass;
+        let fz: f64 = (0..c.fluid.len())
+            .map(|i| m * (c.fluid.az[i] - d.fluid.az[i]))
+            .sum();
+        assert!(fz.abs() < 1e-9 * law.abs(), "normal friction {fz}");
+    }
 }
