@@ -203,6 +203,14 @@ fn issue_6_plane_beach_1_15_plunges_at_the_breaker_index() {
     // that this is a void between the surface layers of the front, which peel off as sheets,
     // not a plunging jet; the front then steepens to a slope of 2.2 at the shoreline. At
     // h/dp = 10 the front only passes 45 degrees at 0.027 m (H_b/h_b 3.4, spilling).
+    // Session 6: only an open lip counts as overturning now (breaking.rs), so the void is no
+    // longer a break: at h/dp 20 no open lip is seen over water and the break is the front
+    // passing 45 degrees at 2.64 s, x 7.02 m, h_b 0.067 m (H_b/h_b 1.49, spilling; 346 s on
+    // 1 thread); h/dp 15: 2.72 s, 0.056 m, 1.85; h/dp 32 (session 5's run re-read): the open
+    // lip at 2.98 s over 0.025 m of water (H_b/h_b 4.4, plunging), with the front vertical
+    // (slope ~3) at 2.86-2.88 s over 0.037-0.040 m and the crest 0.111-0.118 m: H/h 2.8-3.0,
+    // the solitary-wave index on 1:15 of the tradeoff's references (SPM 1984 via CEM: 3.07;
+    // Grilli et al. 1997, recalled: 2.76).
     let (_, s) = plane_beach_15("0.015");
     assert!(s.broke, "{s:?}");
     assert_eq!(s.break_rule, Some("overturning"), "{s:?}");

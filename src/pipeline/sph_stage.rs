@@ -81,8 +81,9 @@ impl SphInputs {
         // the solver and breaking-tracker version: bump when they change the results
         // (v2, session 3: wave cases at h = 2 dp, overturning searched within half a
         // wavelength ahead of the crest; v3, session 5: the analysed crest followed on its
-        // predicted path, peak_* scalars)
-        h.str("sph/profile").str("v3").bytes(&bytes);
+        // predicted path, peak_* scalars; v4, session 6: only an open lip is overturning,
+        // bed_friction_cf key)
+        h.str("sph/profile").str("v4").bytes(&bytes);
         for (k, v) in self.overrides().iter().skip(1) {
             h.str(k).str(v);
         }

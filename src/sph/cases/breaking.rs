@@ -30,15 +30,22 @@
 //!   or three particles up to ~10 spacings apart (seen at d/10 in the `synolakis` case), not a
 //!   continuous film. **Run-up** is the bed elevation at the shoreline above the still level.
 //! - **Break point**: the first output, while the crest is over water (crest depth > 0), where
-//!   the surface overturns; when it never does, the first such output where the front face is
+//!   the surface overturns **with an open lip** (cavity 1: the outer surface line folds back
+//!   over at least `min_lip_dp` spacings, the lip tip over the face below it). A closed air
+//!   pocket alone (cavity 2) is not taken as overturning: voids between the sheets of surface
+//!   particles make such pockets inside an unbroken crest (measured on the 1:15 beach at
+//!   h/dp 32: pockets flagged on and off from 2.56 s at front slopes 0.8-1.3, the real lip at
+//!   2.98 s at front slope 4.5). The output interval must therefore be short against the
+//!   plunge (a lip that opens and touches down between two outputs is seen only as a pocket);
+//!   when no open lip is ever seen, the first such output where the front face is
 //!   steeper than [`FRONT_SLOPE_BREAK`] (45 degrees: steeper than any steady wave's face, whose
 //!   limit is 30 degrees at Stokes' 120-degree crest). `break_height_m` is the crest height
 //!   above still water there, `break_depth_m` the still-water depth under the crest.
 //!   `peak_*` is the highest crest over water up to and including the break point (its time,
 //!   x, depth and height): the breaking wave height as a lab record reads it, since at the
 //!   first overturning frame the crest is already falling forward.
-//! - **Breaker type**: `plunging` when an overturning lip with air under it is seen while the
-//!   crest is over water; `spilling` when the wave breaks otherwise; `surging` when no break
+//! - **Breaker type**: `plunging` when an open overturning lip is seen while the crest is over
+//!   water; `spilling` when the wave breaks otherwise; `surging` when no break
 //!   is detected but the water runs up the beach; `none` otherwise. For comparison the
 //!   Iribarren number (BRIEF eq. 7, with the period a solitary wave takes to pass a point,
 //!   `2 L / c` with `L` its H/20 half length) and its band, and Grilli et al.'s (1997) slope
@@ -400,15 +407,16 @@ impl BreakingTracker {
         fn over(r: &[f64]) -> bool {
             r[col::CREST_DEPTH] > 0.0
         }
+        // overturned with an open lip (cavity 1); a closed pocket alone is not (module docs)
+        fn open_lip(r: &[f64]) -> bool {
+            r[col::OVERTURNED] > 0.5 && (r[col::CAVITY] - 1.0).abs() < 0.5
+        }
         let rows_ok: Vec<&[f64]> = rows
             .iter()
             .filter(|r| r.len() >= col::N && r[col::CREST_X].is_finite())
             .map(|r| r.as_slice())
             .collect();
-        let first_over = rows_ok
-            .iter()
-            .filter(|r| over(r))
-            .find(|r| r[col::OVERTURNED] > 0.5);
+        let first_over = rows_ok.iter().filter(|r| over(r)).find(|r| open_lip(r));
         let (brk, rule) = match first_over {
             Some(r) => (Some(*r), Some("overturning")),
             None => (
@@ -421,14 +429,9 @@ impl BreakingTracker {
             ),
         };
         let rule = brk.and(rule);
-        let plunging = rows_ok
-            .iter()
-            .filter(|r| over(r))
-            .any(|r| r[col::OVERTURNED] > 0.5 && r[col::CAVITY] > 0.5);
-        let overturned = rows_ok
-            .iter()
-            .filter(|r| over(r))
-            .any(|r| r[col::OVERTURNED] > 0.5);
+        let overturned = rows_ok.iter().filter(|r| over(r)).any(|r| open_lip(r));
+        // an open lip has air under it by construction (the tip over the face)
+        let plunging = overturned;
         let max_runup = rows_ok
             .iter()
             .map(|r| r[col::RUNUP])
@@ -560,7 +563,8 @@ pub struct BreakingSummary {
     pub peak_height_m: Option<f64>,
     /// `plunging`, `spilling`, `surging` or `none`.
     pub breaker_type: &'static str,
-    /// Whether the surface overturned while the crest was over water.
+    /// Whether the surface overturned with an open lip while the crest was over water (the
+    /// module docs: closed pockets alone do not count).
     pub overturned: bool,
     /// Steepest front slope while the crest was over water.
     pub max_front_slope: Option<f64>,
@@ -861,7 +865,7 @@ mod tests {
         let lip = m.lip_length_m.expect("overturning");
         // the surface's colour contour runs ~dp/2 beyond the particles: lip ~0.3 m
         assert!((lip - 0.3).abs() < 4.0 * DP, "{lip}");
-        assert!(m.cavity >= 1, "{m:?}");
+        assert_eq!(m.cavity, 1, "an open lip: {m:?}");
         // a steep-fronted but not overturned frame before it (front slope > 1)
         let steep = |x: f64, z: f64| z < 0.3 || (1.2..1.6).contains(&x) && z < 0.45;
         let pre = fill(&t, steep);
@@ -880,6 +884,40 @@ mod tests {
         let s1 = t.summary(&rows[..1]);
         assert_eq!(s1.break_rule, Some("front-slope"));
         assert_eq!(s1.breaker_type, "spilling");
+    }
+
+    #[test]
+    fn a_void_inside_an_unbroken_crest_is_not_a_break() {
+        let t = tracker();
+        // a crest block with a vertical front (front slope > 1) and, inside it, an air void
+        // 5 x 3 spacings (a closed pocket of 15 dp^2 > min_pocket_dp2): three crossings on the
+        // columns over it, as voids between surface particle sheets give
+        let void = |x: f64, z: f64| {
+            (z < 0.3 || (1.2..1.6).contains(&x) && z < 0.45)
+                && !((1.3..1.4).contains(&x) && (0.36..0.42).contains(&z))
+        };
+        let jet = |x: f64, z: f64| {
+            z < 0.3
+                || (1.2..1.45).contains(&x) && z < 0.47
+                || (1.2..1.6).contains(&x) && z < 0.45
+                || (1.6..1.9).contains(&x) && (0.38..0.45).contains(&z)
+        };
+        let rows = rows_of(&t, &[(0.0, fill(&t, void)), (0.5, fill(&t, jet))]);
+        assert_eq!(
+            rows[0][col::OVERTURNED],
+            1.0,
+            "the void gives three crossings"
+        );
+        assert_eq!(rows[0][col::CAVITY], 2.0, "a closed pocket");
+        let s = t.summary(&rows);
+        assert_eq!(s.break_rule, Some("overturning"));
+        assert_eq!(s.break_t_s, Some(0.5), "the open lip, not the void: {s:?}");
+        assert_eq!(s.breaker_type, "plunging");
+        // the void frame alone: no overturning; its steep front breaks it by the slope rule
+        let s0 = t.summary(&rows[..1]);
+        assert!(!s0.overturned);
+        assert_eq!(s0.break_rule, Some("front-slope"));
+        assert_eq!(s0.breaker_type, "spilling");
     }
 
     #[test]
