@@ -50,7 +50,18 @@ fn csv_text(header: &str, rows: impl Iterator<Item = Vec<f64>>) -> String {
     let mut s = String::from(header);
     s.push('\n');
     for r in rows {
-        let line: Vec<String> = r.iter().map(|v| format!("{v:e}")).collect();
+        // a value that is not defined (e.g. no bed layer under the crest) is an empty field,
+        // never NaN in a table
+        let line: Vec<String> = r
+            .iter()
+            .map(|v| {
+                if v.is_finite() {
+                    format!("{v:e}")
+                } else {
+                    String::new()
+                }
+            })
+            .collect();
         let _ = writeln!(s, "{}", line.join(","));
     }
     s
