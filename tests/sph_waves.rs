@@ -310,19 +310,24 @@ fn issue_6_volume_surface_of_the_initial_channel_is_the_stream_function_surface(
     //   2 dp / L (surface_fill's own test): 0.75 % of the 0.33 m crest depth = 2.5 mm is the
     //   bound's scale; measured below (2026-12-14: 1.2 mm, and 0.5 mm mean deficit: the last
     //   half column that the stretch spreads over the channel).
-    // The same with the first crest moved to 0.3 L (`phase`): the whole state moves with it.
-    for phase in [0.0, 0.3] {
-        volume_surface_against_theory(phase);
+    // The same with the first crest moved to 0.3 L (`phase`): the whole state moves with it;
+    // and on both initial lattices (`still`, the default, and `square`): both hold the same
+    // surface (session 6, measured worst: 0.8 mm still, 1.2 mm square).
+    for (phase, lattice) in [(0.0, "still"), (0.3, "still"), (0.0, "square")] {
+        volume_surface_against_theory(phase, lattice);
     }
     let e = build_case("cnoidal-channel", &sets(&[("phase", "1")])).unwrap_err();
     assert!(e.to_string().contains("phase"), "{e}");
+    let e = build_case("cnoidal-channel", &sets(&[("lattice", "hex")])).unwrap_err();
+    assert!(e.to_string().contains("lattice"), "{e}");
 }
 
-fn volume_surface_against_theory(phase: f64) {
+fn volume_surface_against_theory(phase: f64, lattice: &str) {
     let c = channel(&[
         ("dp_m", "0.015"),
         ("threads", "1"),
         ("phase", &phase.to_string()),
+        ("lattice", lattice),
     ]);
     let wave = reference_wave(0.3, 0.2, 2.0).unwrap();
     let (dp, length) = (0.015f64, 4.0f64);
@@ -365,7 +370,7 @@ fn volume_surface_against_theory(phase: f64) {
         );
     }
     eprintln!(
-        "volume surface (phase {phase}): mean {mean_z:.6} m (water held {held:.6} m, still level 0.3), worst error against the smoothed theory {worst:.2e} m"
+        "volume surface (phase {phase}, lattice {lattice}): mean {mean_z:.6} m (water held {held:.6} m, still level 0.3), worst error against the smoothed theory {worst:.2e} m"
     );
 }
 
@@ -384,7 +389,11 @@ fn volume_surface_against_theory(phase: f64) {
 /// [0.929, 1.016] of the start (the crest's jitter, about +-1.5 %, on top of the decay): fails
 /// the 5 % band on the samples by 2 %. H/h 0.4 (10,671 particles, 899 s on 2 threads): celerity
 /// -0.12 %, per period 0.0752, 0.0742, 0.0735, 0.0736, 0.0721 m (-4.1 %), samples [0.914,
-/// 1.023]: fails on the samples by 3.6 %.
+/// 1.023]: fails on the samples by 3.6 %. Session 6, with the `still` initial lattice (now the
+/// default; the numbers above are `square`'s): H/h 0.2 (1 thread, 1,205 s CPU) celerity
+/// -0.01 %, per period -3.0 %, samples [0.938, 1.006]: still fails on the samples, by 1.2 %;
+/// the residual is the decay (-0.84 % of the height per second, -5.5 % over the window) more
+/// than the spread (+-1.5-1.9 %).
 fn verify_channel(alpha: &str) {
     let s = channel_train(&[
         ("alpha", alpha),

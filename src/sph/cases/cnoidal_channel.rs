@@ -12,7 +12,14 @@
 //! Set-up (`phase`: the first crest at `phase L`, default 0): the stream-function wave ([`super::cnoidal_tank::reference_wave`], H = alpha h,
 //! wavelength L, mean depth h, no net mass flux, which is also the mean flow a closed
 //! periodic channel keeps) fills `[0, n L)` at t = 0 on particles that follow the surface
-//! ([`super::surface_fill`]), with its velocities and pressure; the bed is
+//! ([`super::surface_fill`]), with its velocities and pressure; `lattice = still` (default)
+//! gives every column the still-water count `round(h / dp)` spread over its depth (the still
+//! lattice displaced by the wave, [`super::surface_fill::columns_counted`]), `lattice =
+//! square` counts from each column's own depth (square at t = 0; sessions 4 and 5). Measured
+//! at 40 per depth, H/h 0.2, inviscid (session 6): the crest-height pattern fixed in x that
+//! `square` leaves (+-2.5-3 % after the decay is removed, one cycle per wavelength, moving with
+//! `phase`) falls to +-1.5-1.9 %, the per-period decay from -3.5 % to -3.0 % over 5 periods,
+//! the samples' range from [0.929, 1.016] to [0.938, 1.006]; the bed is
 //! [`super::wall_layers`] rows of dynamic boundary particles at the spacing `n L / round(n L /
 //! dp)` (so that the lattice is periodic), with the stream function's pressure continued
 //! below the bed. The cell list wraps in x ([`crate::sph::SphWorld::with_periodic_x`]).
@@ -23,7 +30,7 @@
 //! (`crest.csv`, `crests.csv`, `crest_tracks.csv`), plus `channel_length_m`.
 
 use super::cnoidal_tank::{CnoidalProbe, Generation, reference_wave};
-use super::surface_fill::fill_under_surface;
+use super::surface_fill::{columns, columns_counted, push_columns};
 use super::{
     Built, CaseKeys, CaseSpec, add_wall_line, finish_ids, hydrostatic_density, sound_speed,
     wall_layers,
@@ -41,6 +48,7 @@ pub(super) const SPEC: CaseSpec = CaseSpec {
         "wavelengths",
         "periods",
         "phase",
+        "lattice",
     ],
     defaults,
     build,
@@ -91,20 +99,29 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
     let rho0 = eos.rho0;
     let x0 = phase * wl;
     let surface = |x: f64| depth + wave.eta(x - x0, 0.0);
+    // the initial lattice (module docs): `still` counts each column's particles from the
+    // still depth, `square` from its own depth
+    let lattice = k.raw("lattice").unwrap_or("still");
+    let count_depth = match lattice {
+        "square" => None,
+        "still" => Some(depth),
+        other => {
+            return Err(SphError::invalid(
+                "lattice",
+                format!("expected square or still, got {other:?}"),
+            ));
+        }
+    };
     let mut fluid = ParticleSet::default();
-    fill_under_surface(
-        &mut fluid,
-        0.0,
-        length,
-        dp,
-        |_| 0.0,
-        surface,
-        |x, z| {
-            let (u, w) = wave.velocity(x - x0, z - depth, 0.0);
-            let p = rho0 * wave.pressure_over_density(x - x0, z - depth, 0.0);
-            (u, w, eos.density(p.max(0.0)))
-        },
-    );
+    let cols = match count_depth {
+        None => columns(0.0, length, dp, |_| 0.0, surface),
+        Some(d) => columns_counted(0.0, length, dp, |_| 0.0, surface, |_| d),
+    };
+    push_columns(&mut fluid, &cols, |x, z| {
+        let (u, w) = wave.velocity(x - x0, z - depth, 0.0);
+        let p = rho0 * wave.pressure_over_density(x - x0, z - depth, 0.0);
+        (u, w, eos.density(p.max(0.0)))
+    });
     let nl = wall_layers(&params);
     let ext = nl as f64 * dp;
     let rho_w = |x: f64, z: f64| {

@@ -36,13 +36,43 @@ pub fn columns(
     bed: impl Fn(f64) -> f64,
     surface: impl Fn(f64) -> f64,
 ) -> Vec<Column> {
+    let depth = |x: f64| surface(x) - bed(x);
+    columns_counted(x0, x1, dp, &bed, &surface, depth)
+}
+
+/// As [`columns`], but a column holds `n = round(count_depth(x) / dp)` particles (at least
+/// one where the water is `dp / 2` deep), spread evenly over the water depth `D`: `dz = D / n`,
+/// width `dp^2 / dz`. With `count_depth` the still-water depth this is the still lattice
+/// displaced by the wave in the long-wave (depth-uniform) approximation: every column keeps
+/// the particles it has at rest, narrower and taller under a crest, wider under a trough, as
+/// the wave's passage itself deforms the lattice. The plain [`columns`] (count from the local
+/// depth) starts the lattice square everywhere instead; the material under the initial crest
+/// and trough then carries different lattices, a pattern fixed in x that the crest meets
+/// once per wavelength (issue 6's cnoidal channel).
+pub fn columns_counted(
+    x0: f64,
+    x1: f64,
+    dp: f64,
+    bed: impl Fn(f64) -> f64,
+    surface: impl Fn(f64) -> f64,
+    count_depth: impl Fn(f64) -> f64,
+) -> Vec<Column> {
     let mut cols = Vec::new();
     let depth_at = |x: f64| surface(x) - bed(x);
-    let layout = |d: f64| -> (usize, f64, f64) {
+    let count_at = |x: f64, d: f64| -> usize {
+        let n = (count_depth(x) / dp).round();
+        if n >= 1.0 {
+            n as usize
+        } else {
+            (d / dp).round().max(1.0) as usize
+        }
+    };
+    let layout = |x: f64| -> (usize, f64, f64) {
+        let d = depth_at(x);
         if d < 0.5 * dp {
             (0, dp, dp)
         } else {
-            let n = (d / dp).round().max(1.0) as usize;
+            let n = count_at(x, d);
             let dz = d / n as f64;
             (n, dz, dp * dp / dz)
         }
@@ -51,9 +81,9 @@ pub fn columns(
     while e < x1 - 1e-9 * dp {
         // one fixed-point pass: the width from the depth at the provisional centre, then the
         // layout at the column's own centre
-        let (_, _, w0) = layout(depth_at(e + 0.5 * dp));
+        let (_, _, w0) = layout(e + 0.5 * dp);
         let xc = e + 0.5 * w0;
-        let (n, dz, w) = layout(depth_at(xc));
+        let (n, dz, w) = layout(xc);
         cols.push(Column {
             x_m: e + 0.5 * w,
             width_m: w,
@@ -98,7 +128,18 @@ pub fn fill_under_surface(
     state: impl Fn(f64, f64) -> (f64, f64, f64),
 ) -> Vec<Column> {
     let cols = columns(x0, x1, dp, bed, surface);
-    for c in &cols {
+    push_columns(set, &cols, state);
+    cols
+}
+
+/// Push the particles of `cols` (bottom to top, `dz / 2` off bed and surface) with
+/// `state(x, z) -> (u, w, rho)`; ids follow the set's length.
+pub fn push_columns(
+    set: &mut ParticleSet,
+    cols: &[Column],
+    state: impl Fn(f64, f64) -> (f64, f64, f64),
+) {
+    for c in cols {
         for j in 0..c.count {
             let z = c.bed_m + (j as f64 + 0.5) * c.dz_m;
             let (u, w, rho) = state(c.x_m, z);
@@ -106,7 +147,6 @@ pub fn fill_under_surface(
             set.push_fluid(id, c.x_m, z, u, w, rho);
         }
     }
-    cols
 }
 
 #[cfg(test)]
@@ -147,6 +187,36 @@ mod tests {
         let n_particles: usize = cols.iter().map(|c| c.count).sum();
         // and their count times dp^2 is the same area to the stretch factor
         assert!((n_particles as f64 * dp * dp / exact - 1.0).abs() < 2.0 * dp / (x1 - x0));
+    }
+
+    #[test]
+    fn still_counted_columns_are_the_still_lattice_displaced_by_the_wave() {
+        // a 0.3 m deep channel under a wave of +-0.05 m with mean level 0.3 m over [0, 2]
+        // (sin(pi x) averages to zero): every column holds the still count 30, spread over its
+        // own depth, so the columns are narrower where the water is deep
+        let dp = 0.01;
+        let eta = |x: f64| 0.3 + 0.05 * (std::f64::consts::PI * x).sin();
+        let cols = columns_counted(0.0, 2.0, dp, |_| 0.0, eta, |_| 0.3);
+        let total: f64 = cols.iter().map(|c| c.width_m).sum();
+        assert!((total - 2.0).abs() < 1e-12);
+        for c in &cols {
+            assert_eq!(c.count, 30);
+            let d = eta(c.x_m);
+            assert!((c.count as f64 * c.dz_m - d).abs() < 1e-12);
+            // width D-inverse: dp * (0.3 / D) up to the common stretch (last column) and the
+            // centre's shift within the column
+            assert!((c.width_m * d / (dp * 0.3) - 1.0).abs() < 0.02, "{c:?}");
+        }
+        // as many particles as the still water of the same volume holds (2 x 0.3 / dp^2),
+        // to the last column
+        let n: usize = cols.iter().map(|c| c.count).sum();
+        assert!((n as f64 - 6000.0).abs() <= 30.0, "{n}");
+        // the plain columns count from the local depth: 25 to 35 particles
+        let plain = columns(0.0, 2.0, dp, |_| 0.0, eta);
+        let (lo, hi) = plain.iter().fold((usize::MAX, 0), |(a, b), c| {
+            (a.min(c.count), b.max(c.count))
+        });
+        assert_eq!((lo, hi), (25, 35));
     }
 
     #[test]
