@@ -86,13 +86,15 @@ fn plane_beach_starts_with_the_wave_and_still_shoreline_it_was_built_with() {
         "{} vs {area}",
         n * dp * dp
     );
-    // the first row: crest height H within 2 % (column tops on a bent lattice), still depth h
-    // under it, no overturning, the still shoreline (below), no run-up
+    // the first row: the crest, still depth h under it, no overturning, the still shoreline
+    // (below), no run-up. The tracker reads column tops (top particle + dp/2); on the default
+    // `still` lattice the crest column holds round(h/dp) = 15 particles over h + H, so its top
+    // particle is dz/2 = (h + H)/30 under the surface and the crest reads H - (dz - dp)/2
+    // (3 mm low here), to 1.5 mm (the crest parabola between columns)
     let r = p.tracker.row(&c.world);
-    assert!(
-        (r[col::CREST_H] / wave.height_m - 1.0).abs() < 0.02,
-        "{r:?}"
-    );
+    let dz = (h + wave.height_m) / (h / dp).round();
+    let expected = wave.height_m - 0.5 * (dz - dp);
+    assert!((r[col::CREST_H] - expected).abs() < 1.5e-3, "{r:?}");
     assert!((r[col::CREST_X] - xc).abs() < 2.0 * dp, "{r:?}");
     assert!((r[col::CREST_DEPTH] - h).abs() < 1e-9);
     assert_eq!(r[col::OVERTURNED], 0.0);

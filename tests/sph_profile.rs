@@ -185,6 +185,8 @@ fn issue_6_solitary_tank_coarse() {
 /// release, 1 thread): H/h 0.2: 10 particles per depth celerity +0.8 %, 93.8 % kept (64 s);
 /// 15 per depth +0.9 %, 95.8 %. H/h 0.4: 10 per depth -0.1 %, 92.2 % (69 s); 15 per depth
 /// -0.3 %, 93.4 %. The height kept grows with resolution; the tests run 10 per depth.
+/// Session 6 (the crest from the water's volume, the `still` lattice by default): H/h 0.2
+/// +0.93 %, 95.5 %; H/h 0.4 +0.07 %, 92.6 % (`square`: 94.5 % and 91.7 %).
 fn solitary_verification(alpha: &str, dp: &str) {
     let mut c = build_case(
         "solitary-tank",

@@ -30,7 +30,7 @@
 //! (`crest.csv`, `crests.csv`, `crest_tracks.csv`), plus `channel_length_m`.
 
 use super::cnoidal_tank::{CnoidalProbe, Generation, reference_wave};
-use super::surface_fill::{columns, columns_counted, push_columns};
+use super::surface_fill::{Lattice, lattice_columns, push_columns};
 use super::{
     Built, CaseKeys, CaseSpec, add_wall_line, finish_ids, hydrostatic_density, sound_speed,
     wall_layers,
@@ -99,24 +99,10 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
     let rho0 = eos.rho0;
     let x0 = phase * wl;
     let surface = |x: f64| depth + wave.eta(x - x0, 0.0);
-    // the initial lattice (module docs): `still` counts each column's particles from the
-    // still depth, `square` from its own depth
-    let lattice = k.raw("lattice").unwrap_or("still");
-    let count_depth = match lattice {
-        "square" => None,
-        "still" => Some(depth),
-        other => {
-            return Err(SphError::invalid(
-                "lattice",
-                format!("expected square or still, got {other:?}"),
-            ));
-        }
-    };
+    // the initial lattice (module docs)
+    let lattice = Lattice::from_keys(k, Lattice::Still)?;
     let mut fluid = ParticleSet::default();
-    let cols = match count_depth {
-        None => columns(0.0, length, dp, |_| 0.0, surface),
-        Some(d) => columns_counted(0.0, length, dp, |_| 0.0, surface, |_| d),
-    };
+    let cols = lattice_columns(lattice, 0.0, length, dp, |_| 0.0, surface, depth);
     push_columns(&mut fluid, &cols, |x, z| {
         let (u, w) = wave.velocity(x - x0, z - depth, 0.0);
         let p = rho0 * wave.pressure_over_density(x - x0, z - depth, 0.0);

@@ -59,7 +59,7 @@
 //! `wavelength_m`, `paddle_stroke_m`.
 
 use super::crest::{crest, volume_profile};
-use super::surface_fill::fill_under_surface;
+use super::surface_fill::{Lattice, lattice_columns, push_columns};
 use super::wavemaker::{Piston, PistonDrive, PistonWall};
 use super::{
     Built, CaseKeys, CaseProbe, CaseSpec, add_wall_line, finish_ids, hydrostatic_density,
@@ -83,6 +83,7 @@ pub(super) const SPEC: CaseSpec = CaseSpec {
         "periods",
         "damping_wavelengths",
         "ramp_periods",
+        "lattice",
     ],
     defaults,
     build,
@@ -673,22 +674,17 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
         Generation::Piston => depth,
     };
     let mut fluid = ParticleSet::default();
-    fill_under_surface(
-        &mut fluid,
-        0.0,
-        length,
-        dp,
-        |_| 0.0,
-        surface,
-        |x, z| match generation {
-            Generation::Initial => {
-                let (u, w) = wave.velocity(x, z - depth, 0.0);
-                let p = rho0 * wave.pressure_over_density(x, z - depth, 0.0);
-                (u, w, eos.density(p.max(0.0)))
-            }
-            Generation::Piston => (0.0, 0.0, hydrostatic_density(&eos, g, depth, z)),
-        },
-    );
+    // the initial lattice (surface_fill::Lattice; default still, as the channel's)
+    let lattice = Lattice::from_keys(k, Lattice::Still)?;
+    let cols = lattice_columns(lattice, 0.0, length, dp, |_| 0.0, surface, depth);
+    push_columns(&mut fluid, &cols, |x, z| match generation {
+        Generation::Initial => {
+            let (u, w) = wave.velocity(x, z - depth, 0.0);
+            let p = rho0 * wave.pressure_over_density(x, z - depth, 0.0);
+            (u, w, eos.density(p.max(0.0)))
+        }
+        Generation::Piston => (0.0, 0.0, hydrostatic_density(&eos, g, depth, z)),
+    });
     let top = depth + 2.0 * wave.crest_m + 4.0 * dp;
     let drive = PistonDrive {
         x_wave_m: 0.0,

@@ -8,7 +8,10 @@
 //! ([`super::add_wall_line`] with normals into the water, [`super::wall_layers`] layers). The
 //! wave is Grimshaw's third-order solitary wave of H = alpha h (REFERENCES.md 3.3; surface,
 //! velocities and pressure from [`crate::waves::SolitaryWave`]) on particles that follow the
-//! surface ([`super::surface_fill`]), its crest `1.2 L` from the back wall and `L` from the toe
+//! surface ([`super::surface_fill`]; `lattice = still`, the default, gives every column the
+//! still-water count spread over its depth, `square` counts from its own depth: at h/dp 20
+//! `still` plunges with an open lip at 2.96 s over 0.029 m of water, as `square` does only at
+//! h/dp 32, 2.98 s, 0.025 m; `square` at 20 never shows an open lip), its crest `1.2 L` from the back wall and `L` from the toe
 //! (L the H/20 half length, the NTHMP convention, so the wave starts on the flat with 5 % of
 //! its height at the toe). The beach rises to `min(R_nb, 1.5 R_b)` over still water, with
 //! `R_nb = 2.831 sqrt(cot beta) alpha^(5/4) h` the non-breaking run-up law and
@@ -22,7 +25,7 @@
 //! (the wave slows as it shoals) plus 10 sqrt(h / g) for the run-up.
 
 use super::breaking::{BREAKING_HEADER, BreakerReference, BreakingTracker};
-use super::surface_fill::fill_under_surface;
+use super::surface_fill::{Lattice, lattice_columns, push_columns};
 use super::{
     Built, CaseKeys, CaseProbe, CaseSpec, add_wall_line, domain_around, finish_ids,
     hydrostatic_density, sound_speed, wall_layers,
@@ -35,7 +38,7 @@ use crate::waves::{SolitaryOrder, SolitaryWave, WaveKinematics};
 /// The case's registration.
 pub(super) const SPEC: CaseSpec = CaseSpec {
     name: "plane-beach",
-    keys: &["depth_m", "alpha", "slope", "toe_distance_m"],
+    keys: &["depth_m", "alpha", "slope", "toe_distance_m", "lattice"],
     defaults,
     build,
 };
@@ -64,6 +67,8 @@ pub(super) struct BeachLayout {
     pub toe_x_m: f64,
     /// Beach top over still water, m.
     pub top_above_m: f64,
+    /// The initial lattice under the wave.
+    pub lattice: Lattice,
 }
 
 impl BeachLayout {
@@ -102,19 +107,20 @@ pub(super) fn build_beach(
     let rho0 = eos.rho0;
     let xc = lay.crest_x_m;
     let mut fluid = ParticleSet::default();
-    fill_under_surface(
-        &mut fluid,
+    let cols = lattice_columns(
+        lay.lattice,
         0.0,
         lay.shore_x_m(),
         dp,
         |x| lay.bed(x),
         |x| h + wave.eta(x - xc, 0.0),
-        |x, z| {
-            let (u, w) = wave.velocity(x - xc, z - h, 0.0);
-            let p = rho0 * wave.pressure_over_density(x - xc, z - h, 0.0);
-            (u, w, eos.density(p.max(0.0)))
-        },
+        h,
     );
+    push_columns(&mut fluid, &cols, |x, z| {
+        let (u, w) = wave.velocity(x - xc, z - h, 0.0);
+        let p = rho0 * wave.pressure_over_density(x - xc, z - h, 0.0);
+        (u, w, eos.density(p.max(0.0)))
+    });
     if fluid.is_empty() {
         return Err(SphError::invalid(
             "dp_m",
@@ -286,6 +292,7 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
         crest_x_m: 1.2 * half,
         toe_x_m: 1.2 * half + toe_distance,
         top_above_m: beach_top_m(depth, alpha, cot),
+        lattice: Lattice::from_keys(k, Lattice::Still)?,
     };
     let mut params = params;
     let g = -params.gravity_m_s2[1];

@@ -3,7 +3,16 @@
 //! velocities and pressure; REFERENCES.md 3.3) on particles that follow the surface
 //! ([`super::surface_fill`]). Writes `crest.csv` (`t_s, crest_x_m, crest_height_m`) and reports
 //! the celerity from a straight-line fit of the crest position, the height retained against
-//! the distance travelled, and the third-order celerity it should match.
+//! the distance travelled, and the third-order celerity it should match. The crest is read
+//! from the water's volume ([`super::crest::volume_profile`]), not the top particles.
+//!
+//! `lattice = still | square` (default `still`, [`super::surface_fill::Lattice`]). Measured
+//! at 10 per depth over 30 depths (session 6, 1 thread, ~1 min each), celerity error / height
+//! retained: H/h 0.2 `square` +0.86 % / 0.945, `still` +0.93 % / 0.955; H/h 0.4 `square`
+//! -0.06 % / 0.917, `still` +0.07 % / 0.926. (With the top-particle crest of before, `square`
+//! read 0.938 and 0.922: a column laid out for still water reads the crest 3 mm low once the
+//! wave stretches it, so the `still` lattice read low from the first sample, and `square`
+//! only after its first depths of travel.)
 //!
 //! `generation = initial | piston` (default `initial`): with `piston` the tank starts still and
 //! its left wall is a Goring piston ([`super::wavemaker`]) that makes the same third-order wave
@@ -11,8 +20,8 @@
 //! is 1e-3 of the crest's). The crest is then tracked from the time the target crest has
 //! passed the paddle's final position by two depths; the rows before are not written.
 
-use super::crest::{crest, line_fit, surface_profile};
-use super::surface_fill::fill_under_surface;
+use super::crest::{crest, line_fit, volume_profile};
+use super::surface_fill::{Lattice, lattice_columns, push_columns};
 use super::{Built, CaseKeys, CaseProbe, CaseSpec, domain_around, finish_ids, sound_speed, tank};
 use crate::sph::world::Container;
 use crate::sph::{ParticleSet, SphError, SphParams, SphWorld, Tait};
@@ -28,6 +37,7 @@ pub(super) const SPEC: CaseSpec = CaseSpec {
         "crest_x_m",
         "travel_depths",
         "generation",
+        "lattice",
     ],
     defaults,
     build,
@@ -74,7 +84,11 @@ impl CaseProbe for SolitaryProbe {
         if w.t_s < self.start_s {
             return None;
         }
-        let prof = surface_profile(w, 0.0, self.length_m, w.params.dp_m);
+        // the surface from the water's volume, not the top particles: a column laid out for
+        // still water reads a crest low by (dz - dp) / 2 when the wave stretches it (3 mm of
+        // the 60 mm crest at 10 per depth, H/h 0.2), so the top-particle height of a wave that
+        // starts on a square lattice falls by that much in its first depths of travel
+        let prof = volume_profile(w, 0.0, self.length_m, w.params.dp_m, 0.0, None);
         let (x, z) = crest(&prof, self.window_m)?;
         Some(vec![w.t_s, x, z - self.depth_m])
     }
@@ -203,8 +217,9 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
     let eos = Tait::new(params.rho0_kg_m3, c0);
     let mut fluid = ParticleSet::default();
     let rho0 = eos.rho0;
-    fill_under_surface(
-        &mut fluid,
+    let lattice = Lattice::from_keys(k, Lattice::Still)?;
+    let cols = lattice_columns(
+        lattice,
         0.0,
         length,
         dp,
@@ -216,15 +231,16 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
                 depth + wave.eta(x - xc, 0.0)
             }
         },
-        |x, z| {
-            if piston_gen {
-                return (0.0, 0.0, super::hydrostatic_density(&eos, g, depth, z));
-            }
-            let (u, w) = wave.velocity(x - xc, z - depth, 0.0);
-            let p = rho0 * wave.pressure_over_density(x - xc, z - depth, 0.0);
-            (u, w, eos.density(p.max(0.0)))
-        },
+        depth,
     );
+    push_columns(&mut fluid, &cols, |x, z| {
+        if piston_gen {
+            return (0.0, 0.0, super::hydrostatic_density(&eos, g, depth, z));
+        }
+        let (u, w) = wave.velocity(x - xc, z - depth, 0.0);
+        let p = rho0 * wave.pressure_over_density(x - xc, z - depth, 0.0);
+        (u, w, eos.density(p.max(0.0)))
+    });
     let mut bound = ParticleSet::default();
     tank(
         &mut bound,

@@ -10,7 +10,51 @@
 //! widths are finally scaled by a common factor (1 +- dp / (2 L)) so that the columns span
 //! exactly `[x0, x1]`.
 
-use crate::sph::ParticleSet;
+use super::CaseKeys;
+use crate::sph::{ParticleSet, SphError};
+
+/// The initial lattice of a wave case (its `lattice` key).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Lattice {
+    /// Each column's count from its own depth ([`columns`]): square at t = 0 everywhere.
+    Square,
+    /// Each column's count from the still-water depth ([`columns_counted`]): the still lattice
+    /// displaced by the wave.
+    Still,
+}
+
+impl Lattice {
+    /// The `lattice` key of `keys` (`square` or `still`), `default` when absent.
+    pub fn from_keys(keys: &CaseKeys, default: Lattice) -> Result<Self, SphError> {
+        match keys.raw("lattice") {
+            None => Ok(default),
+            Some("square") => Ok(Lattice::Square),
+            Some("still") => Ok(Lattice::Still),
+            Some(other) => Err(SphError::invalid(
+                "lattice",
+                format!("expected square or still, got {other:?}"),
+            )),
+        }
+    }
+}
+
+/// The columns of `lattice` for water between `bed` and `surface` whose still level is
+/// `still_level_m` (m); where the still water is under `dp / 2` deep (a beach above the
+/// still shoreline) a `still` column falls back to its own depth.
+pub fn lattice_columns(
+    lattice: Lattice,
+    x0: f64,
+    x1: f64,
+    dp: f64,
+    bed: impl Fn(f64) -> f64,
+    surface: impl Fn(f64) -> f64,
+    still_level_m: f64,
+) -> Vec<Column> {
+    match lattice {
+        Lattice::Square => columns(x0, x1, dp, bed, surface),
+        Lattice::Still => columns_counted(x0, x1, dp, &bed, &surface, |x| still_level_m - bed(x)),
+    }
+}
 
 /// One filled column: centre x, bed, spacing dz and particle count.
 #[derive(Debug, Clone, Copy, PartialEq)]

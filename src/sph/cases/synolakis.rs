@@ -76,6 +76,7 @@
 
 use super::breaking::{WET_DP, col};
 use super::plane_beach::{BeachLayout, BeachProbe, beach_top_m, build_beach};
+use super::surface_fill::Lattice;
 use super::{Built, CaseKeys, CaseProbe, CaseSpec};
 use crate::sph::{SphError, SphParams, SphWorld};
 use crate::waves::{SolitaryOrder, SolitaryWave};
@@ -90,7 +91,7 @@ pub const COT_BETA: f64 = 19.85;
 /// The case's registration.
 pub(super) const SPEC: CaseSpec = CaseSpec {
     name: "synolakis",
-    keys: &["alpha", "depth_m"],
+    keys: &["alpha", "depth_m", "lattice"],
     defaults,
     build,
 };
@@ -377,6 +378,7 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
         crest_x_m: crest_x,
         toe_x_m: crest_x + l_wave,
         top_above_m: beach_top_m(d, alpha, COT_BETA),
+        lattice: Lattice::from_keys(k, Lattice::Square)?,
     };
     let mut params = params;
     let g = -params.gravity_m_s2[1];
