@@ -212,7 +212,11 @@ fn issue_6_plane_beach_1_15_plunges_at_the_breaker_index() {
     // lip at 2.98 s over 0.025 m of water (H_b/h_b 4.4, plunging), with the front vertical
     // (slope ~3) at 2.86-2.88 s over 0.037-0.040 m and the crest 0.111-0.118 m: H/h 2.8-3.0,
     // the solitary-wave index on 1:15 of the tradeoff's references (SPM 1984 via CEM: 3.07;
-    // Grilli et al. 1997, recalled: 2.76).
+    // Grilli et al. 1997, recalled: 2.76). With the `still` initial lattice (the default
+    // since session 6; the numbers above are `square`'s) h/dp 20 plunges with an open lip at
+    // 2.96 s, x 7.58 m over 0.029 m of water (H_b/h_b 3.58; peak crest 0.112 m over 0.052 m,
+    // 2.15; outputs every 0.04 s, 371 s on 1 thread; frames: a lip thrown over the face at 2.96 s, a closed curl at
+    // 3.04 s), where `square` needs h/dp 32: it now fails on the band alone.
     let (_, s) = plane_beach_15("0.015");
     assert!(s.broke, "{s:?}");
     assert_eq!(s.break_rule, Some("overturning"), "{s:?}");
@@ -239,6 +243,11 @@ fn issue_6_synolakis_profiles_and_runup() {
     //   d/15, h = 1.5 dp: 0.017, 0.026, 0.425 (-22 %)  spilling
     //   d/20, h = 1.5 dp: 0.013, 0.0298, 0.533 (-2.3 %) spilling   <- this test
     //   d/25, h = 1.5 dp: 0.012, 0.036, 0.701 (+29 %)  plunging
+    // Session 6 (1 thread): with smooth-bed friction (bed_friction_cf 0.003) d/20 1.5 dp
+    // 0.0136, 0.0296, -5.3 %; d/25 1.5 dp 0.0119, 0.0313, +26 %: friction is not what the
+    // run-up lacks. With the `still` lattice (not the case's default) d/20 1.5 dp 0.016,
+    // 0.035, +13.9 %: outside the bounds. The breaker types above are session 4's rule (closed
+    // pockets counted); with only open lips counted d/20 breaks by the front slope (spilling).
     // and with the bed viscosity (visco_bound_factor = 1) at h = 1.5 dp: d/15 0.017, 0.018,
     // 0.317; d/20 0.013, 0.016, 0.451 (-17 %); d/25 0.010, 0.018, 0.688 (+26 %; 0.489 when the
     // tip needs 5 neighbours).

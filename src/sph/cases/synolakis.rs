@@ -378,6 +378,8 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
         crest_x_m: crest_x,
         toe_x_m: crest_x + l_wave,
         top_above_m: beach_top_m(d, alpha, COT_BETA),
+        // square: at d/20 (h = 1.5 dp) `still` measured RMS t*20 0.035 d and run-up +13.9 %
+        // against square's 0.030 d and -2.3 % (session 6), outside the bounds
         lattice: Lattice::from_keys(k, Lattice::Square)?,
     };
     let mut params = params;
