@@ -243,11 +243,6 @@ fn issue_6_synolakis_profiles_and_runup() {
     //   d/15, h = 1.5 dp: 0.017, 0.026, 0.425 (-22 %)  spilling
     //   d/20, h = 1.5 dp: 0.013, 0.0298, 0.533 (-2.3 %) spilling   <- this test
     //   d/25, h = 1.5 dp: 0.012, 0.036, 0.701 (+29 %)  plunging
-    // Session 6 (1 thread): with smooth-bed friction (bed_friction_cf 0.003) d/20 1.5 dp
-    // 0.0136, 0.0296, -5.3 %; d/25 1.5 dp 0.0119, 0.0313, +26 %: friction is not what the
-    // run-up lacks. With the `still` lattice (not the case's default) d/20 1.5 dp 0.016,
-    // 0.035, +13.9 %: outside the bounds. The breaker types above are session 4's rule (closed
-    // pockets counted); with only open lips counted d/20 breaks by the front slope (spilling).
     // and with the bed viscosity (visco_bound_factor = 1) at h = 1.5 dp: d/15 0.017, 0.018,
     // 0.317; d/20 0.013, 0.016, 0.451 (-17 %); d/25 0.010, 0.018, 0.688 (+26 %; 0.489 when the
     // tip needs 5 neighbours).
@@ -257,6 +252,11 @@ fn issue_6_synolakis_profiles_and_runup() {
     // on the film, which in the lab is friction-dominated), while at coarse resolution the film
     // rides ~1.15 h over the dynamic-boundary bed. With the beach cases' dry-gap shoreline
     // (12 spacings) it would read 0.36 d at d/20.
+    // Session 6 (1 thread): with smooth-bed friction (bed_friction_cf 0.003) d/20 1.5 dp
+    // 0.0136, 0.0296, -5.3 %; d/25 1.5 dp 0.0119, 0.0313, +26 %: friction is not what the
+    // run-up lacks. With the `still` lattice (not the case's default) d/20 1.5 dp 0.016,
+    // 0.035, +13.9 %: outside the bounds. The breaker types above are session 4's rule (closed
+    // pockets counted); with only open lips counted d/20 breaks by the front slope (spilling).
     let mut c = case(
         "synolakis",
         &[("dp_m", "0.0075"), ("h_over_dp", "1.5"), ("threads", "1")],
