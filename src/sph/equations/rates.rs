@@ -354,7 +354,8 @@ pub fn fluid_rate<K: Kernel>(
     let dterm = c.delta_coef * m * dd;
     let (mut fx, mut fz, mut floss) = (0.0, 0.0, 0.0);
     if fric && fb > 0.0 {
-        // fn = sum V_b F r_ab points from the wall into the water (grad_a W_ab = F r_ab)
+        // fn = sum V_b F r_ab = sum V_b grad_a W_ab points into the wall (F < 0); only its
+        // line matters for the tangential velocity
         let nn = (fn_x * fn_x + fn_z * fn_z).sqrt();
         let (nx, nz) = if nn > 0.0 {
             (fn_x / nn, fn_z / nn)
