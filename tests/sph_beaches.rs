@@ -216,7 +216,9 @@ fn issue_6_plane_beach_1_15_plunges_at_the_breaker_index() {
     // since session 6; the numbers above are `square`'s) h/dp 20 plunges with an open lip at
     // 2.96 s, x 7.58 m over 0.029 m of water (H_b/h_b 3.58; peak crest 0.112 m over 0.052 m,
     // 2.15; outputs every 0.04 s, 371 s on 1 thread; frames: a lip thrown over the face at 2.96 s, a closed curl at
-    // 3.04 s), where `square` needs h/dp 32: it now fails on the band alone.
+    // 3.04 s), where `square` needs h/dp 32: it now fails on the band alone. At h/dp 32 on
+    // `still` (21,062 particles, 1,353 s): the open lip at 3.00 s, x 7.67 m over 0.023 m
+    // (H_b/h_b 4.58): the lip moves 0.09 m from h/dp 20 to 32.
     let (_, s) = plane_beach_15("0.015");
     assert!(s.broke, "{s:?}");
     assert_eq!(s.break_rule, Some("overturning"), "{s:?}");
