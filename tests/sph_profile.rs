@@ -248,7 +248,8 @@ fn default_site_profile(dir: &std::path::Path) -> std::path::PathBuf {
 /// set-up (10 particles per height, h = 2 dp, CFL 0.3, output every 0.25 s). Measured:
 /// session 5, plunging at x 112.7 m, t 41.0 s, H_b/h_b 0.70, bed layer 0.95; session 6 (only
 /// an open lip counts), plunging at x 127.8 m, t 43.0 s, H_b/h_b 0.87, bed layer 0.95 (688 s):
-/// the frame at 41.0 s was a closed pocket, the open lip comes 2 s and 15 m later.
+/// the frame at 41.0 s had three crossings but no open lip; the open lip comes 2 s and 15 m
+/// later.
 #[test]
 #[ignore = "slow: 16,000 particles over 50 s of a 13.3 s train, about 12 minutes on 2 threads; cargo test --release -- --ignored sph_profile"]
 fn issue_6_profile_realistic_train_plunges_on_the_default_site() {
