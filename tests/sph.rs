@@ -299,8 +299,19 @@ fn mm_z(t: f64) -> Option<f64> {
 ///   gives 16.1 % and 0.1 (rougher than any lab flume) 14.0 %. At T = 1 the front is already
 ///   10 % ahead, before friction can act.
 ///
+/// - the solver on the tall column (session 7, `issue_5_dambreak_tall_column_front_speed`):
+///   against Martin and Moyce's n^2 = 2 data (two independent reproductions) the same solver
+///   at the same a/54 runs at the experiment's speed and leads it by a constant release delay
+///   (0.215-0.292 in t sqrt(2g/a) over 1.5 <= Z <= 4). On this table the delay grows from 0.13
+///   to 0.48 (a/54, 1.3 <= Z <= 4.6), and run on to T = 7 with a 15 a tank the simulated front
+///   keeps dZ/dT 1.83 while the table's later points (REFERENCES.md 1.2, low confidence)
+///   slow from 1.7 to 1.2. A 0.5 a high column (`height_ratio = 0.5`) is slower than the table
+///   (dZ/dT 1.19): the table lies between the solver's half-height and square columns.
+///
 /// What is left is the release (the table starts at Z 1.11 at T 0.43; the gate's lift is not
-/// modelled) and surface tension at the tip. This test stays as the record of that gap.
+/// modelled), surface tension at the tip, and this table's provenance (REFERENCES.md 1.2: its
+/// attribution to the square column rests on a repository label). This test stays as the
+/// record of that gap.
 #[test]
 #[ignore]
 fn issue_5_dambreak_front_martin_moyce() {
@@ -321,6 +332,110 @@ fn issue_5_dambreak_front_martin_moyce() {
         worst < 0.10,
         "front {worst:.3} off Martin and Moyce (known: see the doc comment)"
     );
+}
+
+/// Martin and Moyce (1952), the tall column (n^2 = 2: a = 2.25 in wide, 2a high): surge front
+/// (T = n t sqrt(g/a) = t sqrt(2g/a), Z = x/a) from Ocellaris `scripts/plot_dam_break.py`
+/// ("Table 2 and 6"; Lethe's copy agrees to 0.02), REFERENCES.md 1.4.
+const MARTIN_MOYCE_TALL: [(f64, f64); 15] = [
+    (0.41, 1.11),
+    (0.84, 1.22),
+    (1.19, 1.44),
+    (1.43, 1.67),
+    (1.63, 1.89),
+    (1.83, 2.11),
+    (1.98, 2.33),
+    (2.20, 2.56),
+    (2.32, 2.78),
+    (2.51, 3.00),
+    (2.65, 3.22),
+    (2.83, 3.44),
+    (2.98, 3.67),
+    (3.11, 3.89),
+    (3.33, 4.11),
+];
+
+/// The same data, digitised independently from Martin and Moyce's Fig. 3 in pypr/pysph
+/// `pysph/examples/db_exp_data.py` (a = 2.25 in), REFERENCES.md 1.4.
+const MARTIN_MOYCE_TALL_PYSPH: [(f64, f64); 5] = [
+    (0.832, 1.217),
+    (1.219, 1.474),
+    (1.997, 2.292),
+    (2.547, 2.995),
+    (3.345, 4.134),
+];
+
+/// T at which a table (T, Z), Z increasing, reaches `z`.
+fn table_t_at(table: &[(f64, f64)], z: f64) -> Option<f64> {
+    table
+        .windows(2)
+        .find(|w| w[0].1 <= z && z <= w[1].1)
+        .map(|w| w[0].0 + (w[1].0 - w[0].0) * (z - w[0].1) / (w[1].1 - w[0].1))
+}
+
+/// For every simulated front sample with `z_lo <= Z <= z_hi`: how much later the table
+/// reaches the same Z (in the table's T).
+fn front_delays(rows: &[(f64, f64)], table: &[(f64, f64)], z_lo: f64, z_hi: f64) -> Vec<f64> {
+    rows.iter()
+        .filter(|&&(_, z)| (z_lo..=z_hi).contains(&z))
+        .filter_map(|&(t, z)| table_t_at(table, z).map(|td| td - t))
+        .collect()
+}
+
+/// Martin and Moyce's tall column (n^2 = 2), which two independent reproductions agree on
+/// (Ocellaris' table and PySPH's digitisation of Fig. 3 differ by <= 0.04 in T): the
+/// simulated front runs at the experiment's speed, and leads it by a constant time, the
+/// experiment's release (the gate is not modelled; Lethe adds 0.175 in this T for it,
+/// REFERENCES.md 1). Measured (session 7, 1 thread) over 1.5 <= Z <= 4 (REFERENCES.md 1: the
+/// release dominates below Z 1.5): at a/36 the delay is 0.186-0.276 (mean 0.225; PySPH's
+/// digitisation 0.247); at a/54 0.215-0.292 (mean 0.247). Unshifted, the front leads the
+/// table by 10-18 % in Z, as on the square column (`issue_5_dambreak_front_martin_moyce`);
+/// there, however, the delay is not constant: over the same Z at a/54 it runs 0.130-0.315
+/// (in t sqrt(g/a)), and grows to 0.48 by Z 4.6 (a 20 % difference in speed, which fails
+/// check 2), while this solver gives the tall column's speed to 5 %.
+/// Checks: (1) the delay is a release delay: positive and under 0.35 (twice Lethe's); (2) it
+/// is constant: every sample within 0.06 of the mean (0.06 in T is 5 % of the front's travel
+/// time from Z 1.3 to 4), i.e. the front, shifted by the one delay, is on the table to 0.06 in
+/// T; (3) the second reproduction gives the same delay to 0.05.
+#[test]
+fn issue_5_dambreak_tall_column_front_speed() {
+    let a = 0.05715f64;
+    let g = 9.81f64;
+    let n = 2f64.sqrt();
+    // a/36 to T = 3.4 (2,592 fluid particles; about 25 s of one core)
+    let t_end = 3.4 / n * (a / g).sqrt();
+    let mut c = case(
+        "dambreak",
+        &[
+            ("height_ratio", "2"),
+            ("dp_m", &format!("{}", a / 36.0)),
+            ("t_end_s", &format!("{t_end}")),
+        ],
+    );
+    let rows: Vec<(f64, f64)> = dambreak_front(&mut c)
+        .into_iter()
+        .map(|(t, z)| (n * t, z))
+        .collect();
+    let delays = front_delays(&rows, &MARTIN_MOYCE_TALL, 1.5, 4.0);
+    assert!(delays.len() > 20, "{} samples", delays.len());
+    let mean = delays.iter().sum::<f64>() / delays.len() as f64;
+    let (lo, hi) = delays
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &d| {
+            (l.min(d), h.max(d))
+        });
+    let pysph = front_delays(&rows, &MARTIN_MOYCE_TALL_PYSPH, 1.5, 4.0);
+    let mean_py = pysph.iter().sum::<f64>() / pysph.len() as f64;
+    eprintln!(
+        "tall column: delay of the table behind the front {mean:.3} (range {lo:.3}..{hi:.3}, {} samples); PySPH digitisation {mean_py:.3}",
+        delays.len()
+    );
+    assert!(mean > 0.0 && mean < 0.35, "delay {mean}");
+    assert!(
+        lo > mean - 0.06 && hi < mean + 0.06,
+        "delay not constant: {lo}..{hi} around {mean}"
+    );
+    assert!((mean_py - mean).abs() < 0.05, "{mean_py} vs {mean}");
 }
 
 #[test]

@@ -1,5 +1,7 @@
-//! Dam break: collapse of a square water column of side a against the back wall
-//! (Martin and Moyce 1952; BRIEF section 5; REFERENCES.md 1).
+//! Dam break: collapse of a water column a wide against the back wall (Martin and Moyce
+//! 1952; BRIEF section 5; REFERENCES.md 1). Keys: `width_m` (a, default 2.25 in), `height_ratio`
+//! (Martin and Moyce's n^2: the column is n^2 a high; 1, the square column, by default; 2 is
+//! their tall column, the one most SPH papers compare with), `tank_length_m` (default 6 a).
 
 use super::hydrostatic::{fill_still_water, still_water_walls};
 use super::{Probe, domain_around, finish_ids, sound_speed, tank};
@@ -42,24 +44,38 @@ pub(super) fn defaults(p: &mut SphParams) {
     p.output_every_s = 0.005;
 }
 
+/// The column: `a` wide, `height_ratio a` high (Martin and Moyce's n^2: 1 for the square
+/// column, 2 for the tall one of REFERENCES.md 1.4), against the back wall of a tank
+/// `tank_len` long.
 pub(super) fn build(
     params: SphParams,
     a: f64,
+    height_ratio: f64,
     tank_len: f64,
 ) -> Result<(SphWorld, Probe), SphError> {
     let dp = params.dp_m;
     let g = -params.gravity_m_s2[1];
-    // Mach 0.1 on v_max = sqrt(2 g a) (BRIEF section 4): c0 = 10.587 m/s for a = 57.15 mm
-    let c0 = sound_speed(&params, (2.0 * g * a).sqrt());
+    let height = height_ratio * a;
+    // Mach 0.1 on v_max = sqrt(2 g n^2 a) (BRIEF section 4): c0 = 10.587 m/s for the square
+    // column of a = 57.15 mm
+    let c0 = sound_speed(&params, (2.0 * g * height).sqrt());
     let eos = Tait::new(params.rho0_kg_m3, c0);
     let n = (a / dp + 1e-9).floor() as usize;
+    let rows = (height / dp).round().max(1.0) as usize;
     let top = n as f64 * dp;
     // the column at rest in SPH equilibrium (rows in mass coordinates, hydrostatic.rs)
     let mut fluid = ParticleSet::default();
-    fill_still_water(&mut fluid, 0.0, top, 0.0, n, dp, &eos, g);
+    fill_still_water(&mut fluid, 0.0, top, 0.0, rows, dp, &eos, g);
     let mut bound = ParticleSet::default();
-    tank(&mut bound, &params, &eos, tank_len, 2.0 * a, top);
-    still_water_walls(&mut bound, 0.0, n, dp, &eos, g);
+    tank(
+        &mut bound,
+        &params,
+        &eos,
+        tank_len,
+        2.0 * a.max(height),
+        rows as f64 * dp,
+    );
+    still_water_walls(&mut bound, 0.0, rows, dp, &eos, g);
     // the dry bed and the far wall carry no water: rho0 (zero pressure). Hydrostatic densities
     // there (as a tank of still water would have) never relax, because a wall particle's density
     // changes only by continuity with passing fluid: the surge would then ride on a bed at the

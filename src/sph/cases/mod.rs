@@ -289,11 +289,16 @@ pub const CASE_TABLE: &[CaseSpec] = &[
     },
     CaseSpec {
         name: "dambreak",
-        keys: &["width_m", "tank_length_m"],
+        keys: &["width_m", "height_ratio", "tank_length_m"],
         defaults: dambreak::defaults,
         build: |p, k| {
             let a = k.positive("width_m", 0.05715)?;
-            boxed(dambreak::build(p, a, k.positive("tank_length_m", 6.0 * a)?))
+            boxed(dambreak::build(
+                p,
+                a,
+                k.positive("height_ratio", 1.0)?,
+                k.positive("tank_length_m", 6.0 * a)?,
+            ))
         },
     },
     CaseSpec {
