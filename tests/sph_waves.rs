@@ -322,6 +322,73 @@ fn issue_6_volume_surface_of_the_initial_channel_is_the_stream_function_surface(
     assert!(e.to_string().contains("lattice"), "{e}");
 }
 
+/// Mean nearest-neighbour distance of the fluid particles in each of `bins` equal bins over
+/// the periodic channel `[0, length)`, over dp; and the top particle's height per bin, m.
+fn lattice_stats(c: &Case, length: f64, bins: usize) -> (Vec<f64>, Vec<f64>) {
+    let f = &c.world.fluid;
+    let dp = c.world.params.dp_m;
+    let n = f.len();
+    let (mut sum, mut count, mut top) = (vec![0.0; bins], vec![0usize; bins], vec![f64::MIN; bins]);
+    for i in 0..n {
+        let mut best = f64::INFINITY;
+        for j in 0..n {
+            if i != j {
+                let dx = (f.x[i] - f.x[j] + 1.5 * length).rem_euclid(length) - 0.5 * length;
+                best = best.min(dx.hypot(f.z[i] - f.z[j]));
+            }
+        }
+        let k = ((f.x[i].rem_euclid(length) / length * bins as f64) as usize).min(bins - 1);
+        sum[k] += best / dp;
+        count[k] += 1;
+        top[k] = top[k].max(f.z[i]);
+    }
+    let mean = sum.iter().zip(&count).map(|(s, &c)| s / c as f64).collect();
+    (mean, top)
+}
+
+/// `pack` (cnoidal_channel module docs): the still lattice, stretched by the wave (columns
+/// 0.84 dp apart under the crest, rows 0.86 dp apart under the trough at H/h 0.4), is evened
+/// out to ~1 dp everywhere by 1,000 packing passes, the free surface stays where it was laid
+/// (the top particle per 0.1 m within 0.2 dp of where it was laid: surface particles slide
+/// along the surface, which moves a bin's top by up to 0.11 dp where the slope is steepest),
+/// and the particles carry the theory's velocities
+/// at their new positions.
+#[test]
+fn issue_6_cnoidal_channel_packing_evens_the_lattice_and_keeps_the_surface() {
+    let base = [
+        ("alpha", "0.4"),
+        ("wavelengths", "1"),
+        ("dp_m", "0.015"),
+        ("threads", "1"),
+    ];
+    let laid = channel(&base);
+    let mut kv = base.to_vec();
+    kv.push(("pack", "1000"));
+    let packed = channel(&kv);
+    let (nn0, top0) = lattice_stats(&laid, 2.0, 20);
+    let (nn1, top1) = lattice_stats(&packed, 2.0, 20);
+    eprintln!("nearest neighbour / dp per 0.1 m, laid: {nn0:.3?}");
+    eprintln!("packed: {nn1:.3?}");
+    let lo0 = nn0.iter().cloned().fold(f64::INFINITY, f64::min);
+    assert!(lo0 < 0.88, "the laid lattice is stretched: {lo0}");
+    for (k, (&a, (&t0, &t1))) in nn1.iter().zip(top0.iter().zip(&top1)).enumerate() {
+        assert!((0.97..=1.03).contains(&a), "bin {k}: {a}");
+        assert!((t1 - t0).abs() < 0.2 * 0.015, "bin {k}: top {t0} -> {t1}");
+    }
+    let wave = reference_wave(0.3, 0.4, 2.0).unwrap();
+    let f = &packed.world.fluid;
+    for i in (0..f.len()).step_by(97) {
+        let (u, w) = wave.velocity(f.x[i], f.z[i] - 0.3, 0.0);
+        assert!(
+            (f.u[i] - u).abs() < 1e-12 && (f.w[i] - w).abs() < 1e-12,
+            "particle {i}: ({}, {}) vs theory ({u}, {w})",
+            f.u[i],
+            f.w[i]
+        );
+    }
+    assert_eq!(f.len(), laid.world.fluid.len());
+}
+
 fn volume_surface_against_theory(phase: f64, lattice: &str) {
     let c = channel(&[
         ("dp_m", "0.015"),

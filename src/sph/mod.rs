@@ -39,6 +39,7 @@ pub use equations::Tait;
 pub use error::{DivergenceKind, ParticleState, SphError};
 pub use params::{
     BoundaryKind, DensityDiffusion, IntegratorKind, KernelKind, SphParams, ViscosityKind,
+    WallPressure,
 };
 pub use particles::{ParticleKind, ParticleSet};
 pub use run::{RunOptions, RunSummary, run};

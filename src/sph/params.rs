@@ -39,6 +39,19 @@ pub enum BoundaryKind {
     NormalTangential,
 }
 
+/// How the dynamic boundary particles of fixed walls get their pressure.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum WallPressure {
+    /// Density by the continuity equation with the fluid neighbours (Crespo et al. 2007, the
+    /// DualSPHysics DBC). Default.
+    Continuity,
+    /// Pressure extrapolated from the fluid neighbours with the hydrostatic correction (Adami,
+    /// Hu and Adams 2012, eq. 27), density from it through the equation of state: no memory
+    /// of the initial state ([`crate::sph::equations::rates::wall_pressure_extrapolated`]).
+    Extrapolated,
+}
+
 /// The viscosity model.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -79,6 +92,8 @@ pub struct SphParams {
     pub integrator: IntegratorKind,
     /// Wall model. Default dynamic boundary particles.
     pub boundary: BoundaryKind,
+    /// Pressure of the dynamic boundary particles of fixed walls. Default continuity.
+    pub wall_pressure: WallPressure,
     /// Viscosity model. Default artificial.
     pub viscosity: ViscosityKind,
     /// Artificial viscosity coefficient alpha (BRIEF eq. 11). Default 0.01 (DualSPHysics waves).
@@ -153,6 +168,7 @@ impl Default for SphParams {
             kernel: KernelKind::WendlandC2,
             integrator: IntegratorKind::Symplectic,
             boundary: BoundaryKind::Dynamic,
+            wall_pressure: WallPressure::Continuity,
             viscosity: ViscosityKind::Artificial,
             alpha: 0.01,
             visco_bound_factor: 1.0,
@@ -262,6 +278,10 @@ impl SphParams {
                     BoundaryKind::GhostLj,
                     BoundaryKind::NormalTangential,
                 ][choice(value, &["dynamic", "ghost-lj", "normal-tangential"])?]
+            }
+            "wall_pressure" => {
+                self.wall_pressure = [WallPressure::Continuity, WallPressure::Extrapolated]
+                    [choice(value, &["continuity", "extrapolated"])?]
             }
             "viscosity" => {
                 // a number is the artificial viscosity's alpha; otherwise a model name

@@ -104,6 +104,46 @@ impl SphWorld {
     }
 }
 
+impl SphWorld {
+    /// Particle packing before a run: `iterations` passes of the shifting displacement alone
+    /// (the module's `dr = -D grad C`, the surface and spray rules included, no flow), with a
+    /// fixed `D = d_over_h2 h^2` per pass, on the current positions and fixed walls. It
+    /// evens out the spacing a laid-out lattice has (columns stretched under a crest,
+    /// dislocations where a column's count changes) while the free surface keeps its shape
+    /// (only tangential shifts there). Velocities and densities are left as they were: the
+    /// caller re-reads them at the new positions. Returns the largest shift of the last pass,
+    /// m.
+    pub fn pack(&mut self, iterations: usize, d_over_h2: f64) -> f64 {
+        let keep = self.consts.shift;
+        self.consts.shift = true;
+        let (h, dp) = (self.consts.h, self.consts.dp);
+        let mut last = 0.0f64;
+        for _ in 0..iterations {
+            self.sort();
+            self.eval();
+            last = 0.0;
+            for i in 0..self.fluid.len() {
+                let r = &self.rates[i];
+                let dr = shift_of(
+                    [r.gc_x, r.gc_z],
+                    [r.gn_x, r.gn_z],
+                    r.div_r,
+                    1.0,
+                    1.0,
+                    h,
+                    d_over_h2 * h,
+                    dp,
+                );
+                self.fluid.x[i] += dr[0];
+                self.fluid.z[i] += dr[1];
+                last = last.max(dr[0].hypot(dr[1]));
+            }
+        }
+        self.consts.shift = keep;
+        last
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -4,12 +4,14 @@
 use rayon::prelude::*;
 
 use super::boundary::BoundaryMotion;
-use super::equations::rates::{boundary_drho, fluid_rate, wall_power};
+use super::equations::rates::{boundary_drho, fluid_rate, wall_power, wall_pressure_extrapolated};
 use super::equations::sps::sps_tau;
 use super::equations::{Constants, FluidRate, Tait};
 use super::kernel::{CubicSpline, CubicSplineTc, Kernel, Vaughan, WendlandC2};
 use super::neighbours::{CellGrid, CellSorter};
-use super::params::{BoundaryKind, DensityDiffusion, KernelKind, SphParams, ViscosityKind};
+use super::params::{
+    BoundaryKind, DensityDiffusion, KernelKind, SphParams, ViscosityKind, WallPressure,
+};
 use super::{DivergenceKind, ParticleSet, SphError};
 
 /// Walls that fluid must not cross: x in `[x_min, x_max]`, z >= `z_min` (m), used by the
@@ -326,6 +328,11 @@ impl SphWorld {
 
     fn eval_k<K: Kernel>(&mut self, k: &K) -> EvalSummary {
         self.update_pressure();
+        let extrapolated = self.consts.boundary == BoundaryKind::Dynamic
+            && self.params.wall_pressure == WallPressure::Extrapolated;
+        if extrapolated {
+            self.extrapolate_wall_pressure(k);
+        }
         let moving = self.has_moving();
         let Self {
             fluid,
@@ -385,11 +392,59 @@ impl SphWorld {
         s.v_max = s.v_max.sqrt();
         if dynamic {
             bound.drho.copy_from_slice(brates);
+            if extrapolated {
+                // fixed walls take their density from the fluid (extrapolate_wall_pressure)
+                for i in 0..bound.len() {
+                    if bound.group[i] == 0 {
+                        bound.drho[i] = 0.0;
+                    }
+                }
+            }
         } else {
             bound.drho.iter_mut().for_each(|d| *d = 0.0);
         }
         self.last = s;
         s
+    }
+
+    /// Fixed walls' pressure and density from the fluid ([`WallPressure::Extrapolated`],
+    /// [`crate::sph::equations::rates::wall_pressure_extrapolated`]), clamped at zero (no
+    /// tension at a wall: a negative wall pressure would hold the water onto it). Moving walls
+    /// keep the continuity density (their acceleration would enter the formula).
+    fn extrapolate_wall_pressure<K: Kernel>(&mut self, k: &K) {
+        let Self {
+            fluid,
+            bound,
+            grid,
+            consts,
+            fstarts,
+            brates,
+            pool,
+            ..
+        } = self;
+        let (f, b, grid, c) = (&*fluid, &*bound, &*grid, &*consts);
+        let fs = &fstarts[..];
+        par_fill(pool.as_ref(), brates, |i| {
+            if b.group[i] != 0 {
+                return f64::NAN;
+            }
+            wall_pressure_extrapolated(i, k, c, grid, b, f, fs).unwrap_or(f64::NAN)
+        });
+        let eos = c.eos;
+        for (i, &p) in brates.iter().enumerate() {
+            if p.is_nan() {
+                continue;
+            }
+            let p = p.max(0.0);
+            let r = eos.density(p);
+            // the integrators advance a wall's density from its start-of-step copy with the
+            // (zeroed) rate: the copy takes the value too, which is a function of the fluid's
+            // state here, not a state of its own
+            bound.rho[i] = r;
+            bound.rho0[i] = r;
+            bound.p[i] = p;
+            bound.pt[i] = p / (r * r);
+        }
     }
 
     /// The XSPH corrections of the last evaluation, m/s (zero when XSPH is off).

@@ -24,6 +24,16 @@
 //! dp)` (so that the lattice is periodic), with the stream function's pressure continued
 //! below the bed. The cell list wraps in x ([`crate::sph::SphWorld::with_periodic_x`]).
 //!
+//! `pack = N` (default 0): before the run, N passes of particle packing
+//! ([`SphWorld::pack`]: the shifting displacement alone, surface particles moving only along
+//! the surface), then the theory's velocities and pressure are re-read at the packed positions.
+//! The laid lattice is anisotropic where the wave stretches it (nearest-neighbour spacing
+//! 0.84 dp under the crest and 0.86 dp under the trough on the still lattice at H/h 0.4);
+//! 1,000 passes make it 0.99-1.00 dp everywhere with the top particles in place to 1 mm.
+//! Measured at 20 per depth, H/h 0.4, inviscid (session 7): the crest's sample-to-sample
+//! jitter falls from 2.6 % to 0.8 % of the height and the height's decay from 1.68 % to
+//! 1.35 % per second; the pattern fixed in x (below) stays.
+//!
 //! Analysis: [`super::cnoidal_tank::CnoidalProbe`] with the crests unwrapped across the seam;
 //! the window is `[T, T + periods T]` (the first period, the adjustment of the discrete
 //! state, is left out as in the tank) and every crest is used. JSON and files as the tank's
@@ -38,6 +48,10 @@ use super::{
 use crate::sph::{ParticleSet, SphError, SphParams, SphWorld, Tait};
 use crate::waves::WaveKinematics;
 
+/// The packing passes' diffusion coefficient over h^2 ([`SphWorld::pack`]): 0.5, with the
+/// per-pass cap of 0.2 dp; 1,000 passes even out the still lattice's stretch (session 7).
+const PACK_D_OVER_H2: f64 = 0.5;
+
 /// The case's registration.
 pub(super) const SPEC: CaseSpec = CaseSpec {
     name: "cnoidal-channel",
@@ -49,6 +63,7 @@ pub(super) const SPEC: CaseSpec = CaseSpec {
         "periods",
         "phase",
         "lattice",
+        "pack",
     ],
     defaults,
     build,
@@ -133,8 +148,30 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
     let top = depth + 2.0 * wave.crest_m + 4.0 * dp;
     let margin = 4.0 * params.h_m();
     let dom = [0.0, length, -ext - margin, top + margin + depth];
-    let w =
+    let mut w =
         SphWorld::new(params, fluid, bound, dom, c0, Vec::new())?.with_periodic_x(0.0, length)?;
+    // particle packing (module docs)
+    let pack = k.number("pack", 0.0)?;
+    if !(pack >= 0.0 && pack.fract() == 0.0 && pack <= 1e6) {
+        return Err(SphError::invalid(
+            "pack",
+            format!("a whole number of packing passes (0 to 1e6), got {pack}"),
+        ));
+    }
+    if pack > 0.0 {
+        w.pack(pack as usize, PACK_D_OVER_H2);
+        // the periodic wrap, then the theory's state at the packed positions
+        for i in 0..w.fluid.len() {
+            let x = w.fluid.x[i].rem_euclid(length);
+            let z = w.fluid.z[i];
+            w.fluid.x[i] = x;
+            let (u, ww) = wave.velocity(x - x0, z - depth, 0.0);
+            w.fluid.u[i] = u;
+            w.fluid.w[i] = ww;
+            w.fluid.rho[i] =
+                eos.density((rho0 * wave.pressure_over_density(x - x0, z - depth, 0.0)).max(0.0));
+        }
+    }
     // parabola window: as the tank's
     let mut win = dp;
     while win < 0.25 * wl && wave.crest_m - wave.eta(win, 0.0) < 0.1 * wave.height_m {

@@ -533,6 +533,46 @@ pub fn boundary_drho<K: Kernel>(
     c.mass * drho
 }
 
+/// Pressure of boundary particle `i` extrapolated from its fluid neighbours (Adami, Hu and
+/// Adams 2012, eq. 27, for a wall at rest):
+///
+/// `p_w = (sum_f p_f W_wf + g . sum_f rho_f (r_w - r_f) W_wf) / sum_f W_wf`, Pa,
+///
+/// the Shepard mean of the fluid's pressure plus the hydrostatic difference between the wall
+/// particle and each neighbour. `None` where no fluid particle is within the support (a dry
+/// wall keeps what it has). The dynamic boundary's continuity density (`boundary_drho`)
+/// remembers the state a wall particle started from: under a progressive wave its
+/// period-mean pressure is then not uniform along the bed but carries the initial wave's
+/// imprint (measured, session 7: +-100-150 Pa, one cycle per wavelength, fixed in x for the
+/// whole run, on the cnoidal channel at H/h 0.4), which acts on the water as a bed of
+/// +-1 cm bumps. The extrapolated pressure follows the fluid at every step.
+pub fn wall_pressure_extrapolated<K: Kernel>(
+    i: usize,
+    k: &K,
+    c: &Constants,
+    grid: &CellGrid,
+    b: &ParticleSet,
+    f: &ParticleSet,
+    fstarts: &[u32],
+) -> Option<f64> {
+    let (xi, zi) = (b.x[i], b.z[i]);
+    let (mut sw, mut sp) = (0.0, 0.0);
+    for (a, e, ox) in grid.block(b.cell[i], fstarts) {
+        for j in a..e {
+            let dx = xi - ox - f.x[j];
+            let dz = zi - f.z[j];
+            let r2 = dx * dx + dz * dz;
+            if r2 >= c.support2 {
+                continue;
+            }
+            let wk = k.w(r2.sqrt());
+            sw += wk;
+            sp += (f.p[j] + f.rho[j] * (c.g[0] * dx + c.g[1] * dz)) * wk;
+        }
+    }
+    (sw > 0.0).then(|| sp / sw)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -627,5 +667,32 @@ mod tests {
             .map(|i| m * (c.fluid.az[i] - d.fluid.az[i]))
             .sum();
         assert!(fz.abs() < 1e-9 * law.abs(), "normal friction {fz}");
+    }
+
+    #[test]
+    fn extrapolated_wall_pressure_recovers_the_hydrostatic_bed_pressure() {
+        // still water with its walls at the hydrostatic pressure (the case's set-up); wipe the
+        // walls to rho0 and let one evaluation extrapolate them back from the fluid
+        let sets = [("wall_pressure".to_string(), "extrapolated".to_string())];
+        let mut c = crate::sph::cases::build_case("hydrostatic", &sets).expect("builds");
+        let w = &mut c.world;
+        w.update_pressure();
+        let reference = w.bound.p.clone();
+        for r in w.bound.rho.iter_mut() {
+            *r = w.consts.eos.rho0;
+        }
+        w.sort();
+        w.eval();
+        let (mut n, mut worst) = (0, 0.0f64);
+        let scale = reference.iter().cloned().fold(0.0, f64::max);
+        for (&p, &r) in w.bound.p.iter().zip(&reference) {
+            if p > 0.0 {
+                n += 1;
+                worst = worst.max((p - r).abs() / scale);
+            }
+        }
+        assert!(n > 10, "{n} walls extrapolated");
+        assert!(worst < 0.03, "worst {worst}");
+        assert!(w.bound.drho.iter().all(|&d| d == 0.0));
     }
 }
