@@ -32,7 +32,20 @@
 //! 1,000 passes make it 0.99-1.00 dp everywhere with the top particles in place to 1 mm.
 //! Measured at 20 per depth, H/h 0.4, inviscid (session 7): the crest's sample-to-sample
 //! jitter falls from 2.6 % to 0.8 % of the height and the height's decay from 1.68 % to
-//! 1.35 % per second; the pattern fixed in x (below) stays.
+//! 1.35 % per second; the crest-height pattern fixed in x stays.
+//!
+//! That pattern (one cycle per wavelength, moving with `phase`: checked at H/h 0.4 with phase
+//! 0, 0.25 and 0.5, session 7) is the wave riding a vortical flow the discrete scheme sets up
+//! near the surface in the first period (bin-mean vorticity +-0.4-0.6 1/s in the top 0.06 m
+//! by t = 0.4 s at 40 per depth, positive where the crest is high) and keeps fixed in the
+//! material. Tested at 20 per depth, H/h 0.4, and none removes it (pattern rms over eight
+//! 0.25 m bins, after the decay is taken out): the lattice (`pack`: 1.1 %, shifting + pack
+//! 3.0 %), the initial transient (velocities held on the theory for 0.3 s: 2.2 %; relaxed onto
+//! it with a weight falling over 3 periods: 2.1 % afterwards), the walls' continuity memory
+//! (`wall_pressure = extrapolated`: the bed's period-mean pressure pattern of +-150 Pa goes,
+//! the crest pattern does not, 2.9 % with shifting), the fluid's continuity memory (Shepard
+//! every 20 steps: 2.5 % with shifting), the compressibility (Mach 0.05, session 6). Particle
+//! shifting enlarges it (0.8 % without, 2.7 % with `shifting = 2`) while it lowers the decay.
 //!
 //! Analysis: [`super::cnoidal_tank::CnoidalProbe`] with the crests unwrapped across the seam;
 //! the window is `[T, T + periods T]` (the first period, the adjustment of the discrete
