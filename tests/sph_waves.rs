@@ -461,12 +461,24 @@ fn volume_surface_against_theory(phase: f64, lattice: &str) {
 /// -0.01 %, per period -3.0 %, samples [0.938, 1.006]: still fails on the samples, by 1.2 %;
 /// the residual is the decay (-0.84 % of the height per second, -5.5 % over the window) more
 /// than the spread (+-1.5-1.9 %).
+///
+/// Session 7 (the settings now used): the laid lattice packed (`pack = 1000`, cnoidal_channel
+/// docs) and a wider kernel (h = 2.5 dp), which together halve the decay (the wave's energy
+/// going into particle noise) and its jitter, at 1.3 times the cost; measured, 1 thread:
+/// H/h 0.2 (1,309 s CPU): celerity -0.02 %, per period down to 0.984, samples [0.963,
+/// 1.005], decay -0.36 % per second: passes. H/h 0.4 (1,512 s CPU): celerity -0.05 %, per
+/// period 0.987, samples [0.946, 1.016], decay -0.43 % per second: fails by 0.4 %, on a
+/// pattern fixed in x that grows from +-0.5 % in the first period to +-2.5 % by the fourth
+/// (its tested causes: cnoidal_channel docs). For comparison, 60 per depth at h = 2 dp
+/// without packing (4,317 s): samples [0.913, 1.023], decay -0.64 % per second.
 fn verify_channel(alpha: &str) {
     let s = channel_train(&[
         ("alpha", alpha),
         ("wavelengths", "1"),
         ("dp_m", "0.0075"),
         ("viscosity", "0"),
+        ("pack", "1000"),
+        ("h_over_dp", "2.5"),
         ("threads", "2"),
     ]);
     assert_eq!(scalar(&s, "crests_used"), 1.0);
@@ -480,13 +492,13 @@ fn verify_channel(alpha: &str) {
 }
 
 #[test]
-#[ignore = "slow: 10,700 particles for 8 s of waves (about 20 minutes on 2 threads)"]
+#[ignore = "slow: 10,700 particles for 8 s of waves (about 22 minutes of one core)"]
 fn issue_6_cnoidal_channel_alpha_0_2() {
     verify_channel("0.2");
 }
 
 #[test]
-#[ignore = "slow: 11,000 particles for 7 s of waves (about 20 minutes on 2 threads)"]
+#[ignore = "slow: 10,700 particles for 8 s of waves (about 25 minutes of one core)"]
 fn issue_6_cnoidal_channel_alpha_0_4() {
     verify_channel("0.4");
 }

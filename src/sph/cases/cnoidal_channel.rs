@@ -32,7 +32,9 @@
 //! 1,000 passes make it 0.99-1.00 dp everywhere with the top particles in place to 1 mm.
 //! Measured at 20 per depth, H/h 0.4, inviscid (session 7): the crest's sample-to-sample
 //! jitter falls from 2.6 % to 0.8 % of the height and the height's decay from 1.68 % to
-//! 1.35 % per second; the crest-height pattern fixed in x stays.
+//! 1.35 % per second; the crest-height pattern fixed in x stays. At 40 per depth with h =
+//! 2.5 dp (the settings of the check in tests/sph_waves.rs): H/h 0.2 samples [0.963,
+//! 1.005] (passes the 5 % band), H/h 0.4 [0.946, 1.016] (0.4 % short).
 //!
 //! That pattern (one cycle per wavelength, moving with `phase`: checked at H/h 0.4 with phase
 //! 0, 0.25 and 0.5, session 7) is the wave riding a vortical flow the discrete scheme sets up
