@@ -502,3 +502,41 @@ fn issue_6_cnoidal_channel_alpha_0_2() {
 fn issue_6_cnoidal_channel_alpha_0_4() {
     verify_channel("0.4");
 }
+
+#[test]
+fn issue_6_shifting_surface_region_keeps_the_water_from_swelling() {
+    // Particle shifting with only the own-div-r surface band (`shifting_surface = div-r`)
+    // pushes the rows just below it, whose kernel support the surface truncates, up towards
+    // the surface at every step (src/sph/shifting.rs): on the cnoidal channel (H/h 0.4, 10
+    // per depth, inviscid, 2.6 s) it raised the water's gravitational energy by 12.0 J/m (the
+    // wave holds about 32 J/m; 2 mm on the centre of mass), booked as negative dissipation.
+    // With the free-surface region (`region`) the change is within 0.5 J/m of the run without
+    // shifting (measured -0.82 against -1.04 J/m, the wave's own decay). Bounds: the band's
+    // rise at less than half its measured size; the region's difference at half the wave's
+    // own change over the run (its shifts still move particles, tangentially).
+    let d_pe = |kv: &[(&str, &str)]| {
+        let mut base = vec![
+            ("alpha", "0.4"),
+            ("wavelengths", "1"),
+            ("viscosity", "0"),
+            ("dp_m", "0.03"),
+            ("periods", "1"),
+            ("threads", "1"),
+        ];
+        base.extend_from_slice(kv);
+        let mut c = channel(&base);
+        let e0 = surfbreak::sph::energy::energy(&c.world).gravitational_j;
+        run(&mut c, &RunOptions::default(), None).expect("runs");
+        let e1 = surfbreak::sph::energy::energy(&c.world).gravitational_j;
+        eprintln!("{kv:?}: gravitational energy change {} J/m", e1 - e0);
+        e1 - e0
+    };
+    let none = d_pe(&[]);
+    let band = d_pe(&[("shifting", "2"), ("shifting_surface", "div-r")]);
+    let region = d_pe(&[("shifting", "2"), ("shifting_surface", "region")]);
+    assert!(band > 5.0, "the div-r band's swelling: {band} J/m");
+    assert!(
+        (region - none).abs() < 0.5,
+        "region {region} against {none} J/m"
+    );
+}

@@ -125,6 +125,17 @@ pub struct SphParams {
     /// velocity-scaled diffusion `D = A h |u| dt` of Skillen et al. 2013; see
     /// [`crate::sph::shifting`]); 0 disables. Default 0.
     pub shifting: f64,
+    /// Whether a shifted particle's velocity and density are corrected to its new position by
+    /// a first-order Taylor expansion (`phi += dr . grad phi`, Xu, Stansby and Laurence 2009,
+    /// eq. 23; [`crate::sph::shifting`]). Key `shifting_correction = none | taylor`. Default
+    /// false (none).
+    pub shifting_taylor: bool,
+    /// Whether every particle within 2h of a free-surface particle shifts only along the
+    /// surface (`shifting_surface = region`, Sun et al. 2017's free-surface region) rather than
+    /// only those whose own `div r` is low (`div-r`, sessions 3-7; [`crate::sph::shifting`]).
+    /// Default true (region): the div-r band lets the truncated rows below the surface be
+    /// pushed up into it at every step.
+    pub shifting_region: bool,
     /// Reference density rho0, kg/m^3. Default 1000.
     pub rho0_kg_m3: f64,
     /// Mach number target: c0 = v_ref / mach with the case's reference speed. Default 0.1.
@@ -179,6 +190,8 @@ impl Default for SphParams {
             xsph_eps: 0.0,
             shepard_every: 0,
             shifting: 0.0,
+            shifting_taylor: false,
+            shifting_region: true,
             rho0_kg_m3: 1000.0,
             mach: 0.1,
             c0_m_s: None,
@@ -308,6 +321,10 @@ impl SphParams {
             "xsph" | "xsph_eps" => self.xsph_eps = nonneg(value)?,
             "shepard_every" => self.shepard_every = int(value)? as u32,
             "shifting" => self.shifting = nonneg(value)?,
+            "shifting_surface" => self.shifting_region = choice(value, &["div-r", "region"])? == 1,
+            "shifting_correction" => {
+                self.shifting_taylor = choice(value, &["none", "taylor"])? == 1
+            }
             "rho0_kg_m3" => self.rho0_kg_m3 = pos(value)?,
             "mach" => self.mach = pos(value)?,
             "c0_m_s" => self.c0_m_s = Some(pos(value)?),

@@ -161,6 +161,7 @@ impl SphWorld {
             fourtakas_k: p.rho0_kg_m3 * gmag,
             xsph_eps: p.xsph_eps,
             shift: p.shifting > 0.0,
+            shift_taylor: p.shifting_taylor,
             w_dp: kernel_w(p.kernel, h, p.dp_m),
             nu: if p.viscosity == ViscosityKind::LaminarSps {
                 p.nu_m2_s

@@ -47,7 +47,10 @@
 //! (`wall_pressure = extrapolated`: the bed's period-mean pressure pattern of +-150 Pa goes,
 //! the crest pattern does not, 2.9 % with shifting), the fluid's continuity memory (Shepard
 //! every 20 steps: 2.5 % with shifting), the compressibility (Mach 0.05, session 6). Particle
-//! shifting enlarges it (0.8 % without, 2.7 % with `shifting = 2`) while it lowers the decay.
+//! shifting with the old surface band (`shifting_surface = div-r`) enlarged it (0.8 % without,
+//! 2.7 % with `shifting = 2`) and seemed to lower the decay: it was pumping the rows below the
+//! surface up into it (session 8, [`crate::sph::shifting`]); with the free-surface region (the
+//! default now) the run is the unshifted one's (decay, pattern, celerity).
 //!
 //! Analysis: [`super::cnoidal_tank::CnoidalProbe`] with the crests unwrapped across the seam;
 //! the window is `[T, T + periods T]` (the first period, the adjustment of the discrete

@@ -372,7 +372,9 @@ pub fn build_case(name: &str, overrides: &[(String, String)]) -> Result<Case, Sp
 ///   height over 10 depths; 1.75 dp +1.0 %, 96.9 %; 2 dp +0.9 %, 96.8 %; 2.25 dp -0.1 %,
 ///   96.9 %. Over 30 depths 1.75 dp keeps only 88.3 % at H/h = 0.4 and 2 dp keeps 92.2 %.
 ///   The price is 1.8 times the pairs of 1.5 dp.
-/// - no particle shifting ([`crate::sph::shifting`], `shifting = 2` turns it on): measured on
+/// - no particle shifting ([`crate::sph::shifting`], `shifting = 2` turns it on; these
+///   measurements are of the old div-r surface band, which pumped water up into the surface
+///   layer, session 8): measured on
 ///   the solitary wave (10 per depth, 10 depths) it moved the celerity error from +0.5 % to
 ///   +1.0 % and the height kept from 96.8 % to 95.8 %; on the 1:15 beach at 20 per depth it
 ///   closed the voids inside the front but not the sheets that peel off its surface layers,

@@ -65,6 +65,9 @@ pub struct Constants {
     pub xsph_eps: f64,
     /// Whether the shifting sums (`grad C`, `div r`) are gathered.
     pub shift: bool,
+    /// Whether the gradients of u, w and rho are gathered too (the shifting's Taylor
+    /// correction).
+    pub shift_taylor: bool,
     /// W(dp), 1/m^2: the reference of the anti-pairing factor of the shifting gradient.
     pub w_dp: f64,
     /// Laminar kinematic viscosity, m^2/s (0 off).
@@ -112,6 +115,10 @@ pub struct FluidRate {
     /// Divergence of position `-sum_b V_b r_ab . grad_a W_ab` (2 inside the fluid in 2D,
     /// about 1 at a flat free surface; 0 when shifting is off).
     pub div_r: f64,
+    /// Gradients `sum_b V_b (phi_b - phi_a) grad_a W_ab` over the fluid neighbours of
+    /// `[u, w, rho]`, each `[d/dx, d/dz]` (1/s, 1/s, kg/m^4; 0 unless the shifting's Taylor
+    /// correction is on).
+    pub grad: [[f64; 2]; 3],
 }
 
 /// The rates of fluid particle `i` (see the module doc). `tau` holds per-fluid-particle SPS
@@ -153,6 +160,8 @@ pub fn fluid_rate<K: Kernel>(
     let shift = c.shift;
     let (mut gc_x, mut gc_z, mut div_r) = (0.0, 0.0, 0.0);
     let (mut gn_x, mut gn_z) = (0.0, 0.0);
+    let taylor = shift && c.shift_taylor;
+    let mut grad = [[0.0f64; 2]; 3];
     let fric = c.friction_k > 0.0;
     let (mut fb, mut fn_x, mut fn_z) = (0.0, 0.0, 0.0);
 
@@ -242,6 +251,14 @@ pub fn fluid_rate<K: Kernel>(
                 gn_x += v * dx;
                 gn_z += v * dz;
                 div_r -= v * r2;
+                if taylor {
+                    // (phi_b - phi_a) V_b grad_a W_ab, with du = u_a - u_b
+                    let d = [-du * v, -dw * v, (rj - ri) * v];
+                    for (gk, dk) in grad.iter_mut().zip(d) {
+                        gk[0] += dk * dx;
+                        gk[1] += dk * dz;
+                    }
+                }
             }
         }
     }
@@ -385,6 +402,7 @@ pub fn fluid_rate<K: Kernel>(
         gn_x: m * gn_x,
         gn_z: m * gn_z,
         div_r: m * div_r,
+        grad: grad.map(|g| [m * g[0], m * g[1]]),
     }
 }
 
