@@ -346,9 +346,43 @@ fn lattice_stats(c: &Case, length: f64, bins: usize) -> (Vec<f64>, Vec<f64>) {
     (mean, top)
 }
 
+/// Mean nearest-neighbour spacing over dp of the fluid particles 0.5-3.5 dp below the top
+/// particle of their 0.05 m column, and of those more than 5 dp below it.
+fn spacing_by_depth(c: &Case, length: f64) -> (f64, f64) {
+    let f = &c.world.fluid;
+    let dp = c.world.params.dp_m;
+    let n = f.len();
+    let nb = (length / 0.05).round() as usize;
+    let bin = |x: f64| ((x.rem_euclid(length) / 0.05) as usize).min(nb - 1);
+    let mut top = vec![f64::MIN; nb];
+    for i in 0..n {
+        let k = bin(f.x[i]);
+        top[k] = top[k].max(f.z[i]);
+    }
+    let (mut a, mut na, mut b, mut nb2) = (0.0, 0, 0.0, 0);
+    for i in 0..n {
+        let mut best = f64::INFINITY;
+        for j in 0..n {
+            if i != j {
+                let dx = (f.x[i] - f.x[j] + 1.5 * length).rem_euclid(length) - 0.5 * length;
+                best = best.min(dx.hypot(f.z[i] - f.z[j]));
+            }
+        }
+        let d = (top[bin(f.x[i])] - f.z[i]) / dp;
+        if (0.5..3.5).contains(&d) {
+            a += best / dp;
+            na += 1;
+        } else if d > 5.0 {
+            b += best / dp;
+            nb2 += 1;
+        }
+    }
+    (a / na as f64, b / nb2 as f64)
+}
+
 /// `pack` (cnoidal_channel module docs): the still lattice, stretched by the wave (columns
 /// 0.84 dp apart under the crest, rows 0.86 dp apart under the trough at H/h 0.4), is evened
-/// out to ~1 dp everywhere by 1,000 packing passes, the free surface stays where it was laid
+/// out to ~1 dp everywhere by 1,000 packing passes (0.99-1.03 dp in every 0.1 m, measured), the free surface stays where it was laid
 /// (the top particle per 0.1 m within 0.2 dp of where it was laid: surface particles slide
 /// along the surface, which moves a bin's top by up to 0.11 dp where the slope is steepest),
 /// and the particles carry the theory's velocities
@@ -372,9 +406,20 @@ fn issue_6_cnoidal_channel_packing_evens_the_lattice_and_keeps_the_surface() {
     let lo0 = nn0.iter().cloned().fold(f64::INFINITY, f64::min);
     assert!(lo0 < 0.88, "the laid lattice is stretched: {lo0}");
     for (k, (&a, (&t0, &t1))) in nn1.iter().zip(top0.iter().zip(&top1)).enumerate() {
-        assert!((0.97..=1.03).contains(&a), "bin {k}: {a}");
+        assert!((0.97..=1.04).contains(&a), "bin {k}: {a}");
         assert!((t1 - t0).abs() < 0.2 * 0.015, "bin {k}: top {t0} -> {t1}");
     }
+    // and even in depth: the rows just below the surface as far apart as those deep down
+    // (packed without the ghost layer, their spacing fell to 0.84 dp while the interior's was
+    // 1.01 dp: pushed up into the surface by the kernel's truncation, session 8)
+    let (near, deep) = spacing_by_depth(&packed, 2.0);
+    eprintln!("packed: spacing / dp 0.5-3.5 dp below the surface {near:.3}, below 5 dp {deep:.3}");
+    assert!((near / deep - 1.0).abs() < 0.03, "{near} against {deep}");
+    // the old packing (`pack_surface = band`) still does what it did
+    kv.push(("pack_surface", "band"));
+    let (near, deep) = spacing_by_depth(&channel(&kv), 2.0);
+    eprintln!("band: spacing / dp near the surface {near:.3}, below 5 dp {deep:.3}");
+    assert!(near / deep < 0.95, "{near} against {deep}");
     let wave = reference_wave(0.3, 0.4, 2.0).unwrap();
     let f = &packed.world.fluid;
     for i in (0..f.len()).step_by(97) {
@@ -471,6 +516,12 @@ fn volume_surface_against_theory(phase: f64, lattice: &str) {
 /// pattern fixed in x that grows from +-0.5 % in the first period to +-2.5 % by the fourth
 /// (its tested causes: cnoidal_channel docs). For comparison, 60 per depth at h = 2 dp
 /// without packing (4,317 s): samples [0.913, 1.023], decay -0.64 % per second.
+///
+/// Session 8: `pack_surface = band` pins session 7's packing, which these numbers are of (the
+/// default packing now uses a ghost layer above the surface and gives an even lattice at every
+/// depth: at H/h 0.4, 40 per depth, h = 2.5 dp it measured the same, decay -0.44 % per second,
+/// samples [0.940, 1.007], 1,431 s). Particle shifting does not help here: with the surface
+/// rule fixed (shifting docs) it leaves the wave as it is without it.
 fn verify_channel(alpha: &str) {
     let s = channel_train(&[
         ("alpha", alpha),
@@ -478,6 +529,7 @@ fn verify_channel(alpha: &str) {
         ("dp_m", "0.0075"),
         ("viscosity", "0"),
         ("pack", "1000"),
+        ("pack_surface", "band"),
         ("h_over_dp", "2.5"),
         ("threads", "2"),
     ]);

@@ -215,7 +215,9 @@ impl SphWorld {
     /// fixed `D = d_over_h2 h^2` per pass, on the current positions and fixed walls. It
     /// evens out the spacing a laid-out lattice has (columns stretched under a crest,
     /// dislocations where a column's count changes) while the free surface keeps its shape
-    /// (only tangential shifts there). Velocities and densities are left as they were: the
+    /// (only tangential shifts within 2h of it with `shifting_surface = region`, the default;
+    /// with the `div-r` band the rows below the surface were packed into it: nearest-neighbour
+    /// spacing 0.79 dp 1.5-2.5 dp below the surface at 40 per depth, h = 2.5 dp, session 8). Velocities and densities are left as they were: the
     /// caller re-reads them at the new positions. Returns the largest shift of the last pass,
     /// m.
     pub fn pack(&mut self, iterations: usize, d_over_h2: f64) -> f64 {
@@ -226,14 +228,15 @@ impl SphWorld {
         for _ in 0..iterations {
             self.sort();
             self.eval();
+            let near = self.surface_region();
             last = 0.0;
-            for i in 0..self.fluid.len() {
+            for (i, &near_i) in near.iter().enumerate() {
                 let r = &self.rates[i];
                 let dr = shift_of(
                     [r.gc_x, r.gc_z],
                     [r.gn_x, r.gn_z],
                     r.div_r,
-                    false,
+                    near_i,
                     1.0,
                     1.0,
                     h,

@@ -25,12 +25,25 @@
 //! below the bed. The cell list wraps in x ([`crate::sph::SphWorld::with_periodic_x`]).
 //!
 //! `pack = N` (default 0): before the run, N passes of particle packing
-//! ([`SphWorld::pack`]: the shifting displacement alone, surface particles moving only along
-//! the surface), then the theory's velocities and pressure are re-read at the packed positions.
+//! ([`SphWorld::pack`]: the shifting displacement alone) against a ghost layer that continues
+//! every column above the surface ([`super::surface_fill::ghost_layer`], 2h deep, in a world of
+//! its own), then the theory's velocities and pressure are re-read at the packed positions.
+//! Without the ghosts (sessions 7-8: surface particles moving only along the surface) the
+//! kernel's truncation at the surface packed the rows below it into it: nearest-neighbour
+//! spacing 0.84 dp 0.5-1.5 dp below the surface at 20 per depth, 0.79 dp 1.5-2.5 dp below it at
+//! 40 per depth with h = 2.5 dp, against 1.01 and 0.98 dp in the interior; with them 1.01-1.02
+//! and 0.97-0.99 dp at every depth. `pack_surface = band` packs the old way (no ghosts, the
+//! shifting's own-`div r` band at the surface). On the waves (H/h 0.4, inviscid, session 8):
+//! at 40 per depth with h = 2.5 dp the two are the same (decay -0.44 against -0.43 %/s,
+//! samples [0.940, 1.007] against [0.946, 1.016], pattern 1.3 against 1.2 %); at 20 per depth
+//! the band's lattice does better (decay -1.35 against -1.66 %/s, sample jitter 0.8 against
+//! 1.8 %, samples [0.903, 1.013] against [0.855, 1.003]; the ghosts' square columns may lock
+//! the top rows into a lattice they leave when released: mirror ghosts moving with the
+//! particles would not).
 //! The laid lattice is anisotropic where the wave stretches it (nearest-neighbour spacing
 //! 0.84 dp under the crest and 0.86 dp under the trough on the still lattice at H/h 0.4);
-//! 1,000 passes make it 0.99-1.00 dp everywhere with the top particles in place to 1 mm.
-//! Measured at 20 per depth, H/h 0.4, inviscid (session 7): the crest's sample-to-sample
+//! 1,000 passes make it 0.99-1.03 dp in every 0.1 m with the top particles in place to 1 mm.
+//! Measured with the band at 20 per depth, H/h 0.4, inviscid (session 7): the crest's sample-to-sample
 //! jitter falls from 2.6 % to 0.8 % of the height and the height's decay from 1.68 % to
 //! 1.35 % per second; the crest-height pattern fixed in x stays. At 40 per depth with h =
 //! 2.5 dp (the settings of the check in tests/sph_waves.rs): H/h 0.2 samples [0.963,
@@ -58,7 +71,7 @@
 //! (`crest.csv`, `crests.csv`, `crest_tracks.csv`), plus `channel_length_m`.
 
 use super::cnoidal_tank::{CnoidalProbe, Generation, reference_wave};
-use super::surface_fill::{Lattice, lattice_columns, push_columns};
+use super::surface_fill::{Lattice, ghost_layer, lattice_columns, push_columns};
 use super::{
     Built, CaseKeys, CaseSpec, add_wall_line, finish_ids, hydrostatic_density, sound_speed,
     wall_layers,
@@ -82,6 +95,7 @@ pub(super) const SPEC: CaseSpec = CaseSpec {
         "phase",
         "lattice",
         "pack",
+        "pack_surface",
     ],
     defaults,
     build,
@@ -166,8 +180,6 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
     let top = depth + 2.0 * wave.crest_m + 4.0 * dp;
     let margin = 4.0 * params.h_m();
     let dom = [0.0, length, -ext - margin, top + margin + depth];
-    let mut w =
-        SphWorld::new(params, fluid, bound, dom, c0, Vec::new())?.with_periodic_x(0.0, length)?;
     // particle packing (module docs)
     let pack = k.number("pack", 0.0)?;
     if !(pack >= 0.0 && pack.fract() == 0.0 && pack <= 1e6) {
@@ -176,13 +188,47 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
             format!("a whole number of packing passes (0 to 1e6), got {pack}"),
         ));
     }
+    let ghosts_on = match k.raw("pack_surface").unwrap_or("ghosts").trim() {
+        "ghosts" => true,
+        "band" => false,
+        other => {
+            return Err(SphError::invalid(
+                "pack_surface",
+                format!("expected one of ghosts, band, got {other:?}"),
+            ));
+        }
+    };
+    let mut packing_params = params.clone();
+    let mut w = SphWorld::new(params, fluid, bound.clone(), dom, c0, Vec::new())?
+        .with_periodic_x(0.0, length)?;
     if pack > 0.0 {
-        w.pack(pack as usize, PACK_D_OVER_H2);
+        // pack against a ghost layer above the surface, in a world of its own (module docs);
+        // `band`: no ghosts, the shifting's own-div-r surface band (session 7)
+        let layers = (2.0 * packing_params.h_m() / dp).ceil() as usize + 1;
+        let mut walls = bound;
+        if ghosts_on {
+            let ghosts = ghost_layer(&cols, layers, rho0);
+            for i in 0..ghosts.len() {
+                walls.push_boundary(0, ghosts.x[i], ghosts.z[i], rho0, [0.0, 0.0], 0);
+            }
+        } else {
+            packing_params.shifting_region = false;
+        }
+        let fluid = w.fluid.clone();
+        finish_ids(&fluid, &mut walls);
+        let mut pw = SphWorld::new(packing_params, fluid, walls, dom, c0, Vec::new())?
+            .with_periodic_x(0.0, length)?;
+        pw.pack(pack as usize, PACK_D_OVER_H2);
+        let mut at = vec![(0.0, 0.0); w.fluid.len()];
+        for i in 0..pw.fluid.len() {
+            at[pw.fluid.id[i] as usize] = (pw.fluid.x[i], pw.fluid.z[i]);
+        }
         // the periodic wrap, then the theory's state at the packed positions
         for i in 0..w.fluid.len() {
-            let x = w.fluid.x[i].rem_euclid(length);
-            let z = w.fluid.z[i];
+            let (x, z) = at[w.fluid.id[i] as usize];
+            let x = x.rem_euclid(length);
             w.fluid.x[i] = x;
+            w.fluid.z[i] = z;
             let (u, ww) = wave.velocity(x - x0, z - depth, 0.0);
             w.fluid.u[i] = u;
             w.fluid.w[i] = ww;

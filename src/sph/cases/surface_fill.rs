@@ -193,6 +193,29 @@ pub fn push_columns(
     }
 }
 
+/// Boundary particles continuing each column above its surface (`layers` of them at the
+/// column's own spacing, the first `dz / 2` above the column's top particle plus `dz / 2`),
+/// at rho0: a stand-in for the water beyond the free surface while a laid lattice is packed
+/// ([`crate::sph::SphWorld::pack`]), so that the rows below the surface see a full kernel
+/// support and the top row is packed against a surface of the right shape. Not for a run.
+pub fn ghost_layer(cols: &[Column], layers: usize, rho0: f64) -> ParticleSet {
+    let mut set = ParticleSet::default();
+    for c in cols.iter().filter(|c| c.count > 0) {
+        let top = c.bed_m + c.count as f64 * c.dz_m;
+        for k in 0..layers {
+            set.push_boundary(
+                0,
+                c.x_m,
+                top + (k as f64 + 0.5) * c.dz_m,
+                rho0,
+                [0.0, 0.0],
+                0,
+            );
+        }
+    }
+    set
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
