@@ -21,7 +21,10 @@
 //! is a row with status `not available` and the reason; a run that gives no number is
 //! `failed` with the reason: nothing is faked.
 //!
-//! Cost (release, one thread, a shared 2-core machine, `--time-scale 0.05 --no-scene`):
+//! Cost (session 8, release, full time scale, `--fidelity draft --fidelity standard
+//! --no-scene`, 195 s in all): draft 13 s (seiche 1.9, solitary 2.3, plane beach 8.4),
+//! standard 182 s (seiche 12.9, solitary 34.7, plane beach 133). Earlier (session 5), release,
+//! one thread, a shared 2-core machine, `--time-scale 0.05 --no-scene`:
 //! draft about 30 s, standard about 5.5 min (the plane beach 257 s of it); fine about five
 //! times the standard. At full time scale on 2 threads (session 5): the verification cases
 //! take 12 s (draft), 190 s (standard) and 1,070 s (fine: the plane beach at h/dp 32 759 s of
@@ -458,12 +461,15 @@ pub fn grilli_breaker_index(m: f64, alpha: f64) -> f64 {
 /// differ by 10 % at this slope, so errors below about 0.1 are within the reference's own
 /// uncertainty. Not shortened by the time scale: the wave must reach its break point.
 ///
-/// Measured (release, one thread, shared 2-core machine): draft (h/dp 10, h = 1.5 dp) breaks
-/// by the front-slope rule at H_b/h_b = 1.29, 1.04 m before the still shoreline (18 s);
-/// standard (h/dp 20, h = 2 dp) plunges with an overturning lip at H_b/h_b = 1.73, 0.92 m
-/// before the shoreline, h_b = 0.062 m (257 s). Both fits put the break closer to the
-/// shoreline (H_b/h_b about 3); issue 6's acceptance band for this beach, 0.7-1.3, is lower
-/// than either and is not used here.
+/// Measured (session 8, release, shared 2-core machine, `surfbreak tradeoff --fidelity draft
+/// --fidelity standard --no-scene`): draft (h/dp 8, h = 2 dp, 1,315 particles) finds no break
+/// point over water (the wave surges up the beach; 8 s); standard (h/dp 20, h = 2 dp, 8,226
+/// particles) plunges with an overturning lip at H_b/h_b = 3.58 (error 0.17 against 3.07),
+/// 0.44 m before the still shoreline, h_b = 0.029 m (133 s). (Session 5, before the wave
+/// cases' `still` lattice and the open-lip rule of session 6: draft at h/dp 10, h = 1.5 dp,
+/// 1.29; standard 1.73, 0.92 m before the shoreline.) Both fits put the break near
+/// H_b/h_b 3; issue 6's acceptance band for this beach, 0.7-1.3, is lower than either and is
+/// not used here.
 pub fn plane_beach_row(name: &str, p: &Preset) -> TradeoffRow {
     let h = WAVE_DEPTH_M;
     let dp = h / (2.0 * p.particles_per_height);
