@@ -59,7 +59,9 @@
 //! it with a weight falling over 3 periods: 2.1 % afterwards), the walls' continuity memory
 //! (`wall_pressure = extrapolated`: the bed's period-mean pressure pattern of +-150 Pa goes,
 //! the crest pattern does not, 2.9 % with shifting), the fluid's continuity memory (Shepard
-//! every 20 steps: 2.5 % with shifting), the compressibility (Mach 0.05, session 6). Particle
+//! every 20 steps: 2.5 % with shifting; 0.8 % without, session 8), the compressibility (Mach
+//! 0.05, session 6; at 20 per depth 1.0 %, session 8), the time step and integrator (CFL 0.1:
+//! 0.7 %; predictor-corrector: 0.7 %; session 8). Particle
 //! shifting with the old surface band (`shifting_surface = div-r`) enlarged it (0.8 % without,
 //! 2.7 % with `shifting = 2`) and seemed to lower the decay: it was pumping the rows below the
 //! surface up into it (session 8, [`crate::sph::shifting`]); with the free-surface region (the
