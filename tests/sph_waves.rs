@@ -521,7 +521,10 @@ fn volume_surface_against_theory(phase: f64, lattice: &str) {
 /// default packing now uses a ghost layer above the surface and gives an even lattice at every
 /// depth: at H/h 0.4, 40 per depth, h = 2.5 dp it measured the same, decay -0.44 % per second,
 /// samples [0.940, 1.007], 1,431 s). Particle shifting does not help here: with the surface
-/// rule fixed (shifting docs) it leaves the wave as it is without it.
+/// rule fixed (shifting docs) it leaves the wave as it is without it. Re-run of the H/h 0.2
+/// test after this session's changes (2 threads, 789 s): passes, samples [0.9625, 1.0052],
+/// celerity -0.02 % (session 7: [0.9626, 1.0052]; the packing now runs in a world of its
+/// own, which changes the particles' order and so the last digits).
 fn verify_channel(alpha: &str) {
     let s = channel_train(&[
         ("alpha", alpha),
