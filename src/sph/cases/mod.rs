@@ -379,10 +379,12 @@ pub fn build_case(name: &str, overrides: &[(String, String)]) -> Result<Case, Sp
 ///   +1.0 % and the height kept from 96.8 % to 95.8 %; on the 1:15 beach at 20 per depth it
 ///   closed the voids inside the front but not the sheets that peel off its surface layers,
 ///   and the break point did not change (x 7.06 against 7.09 m). With the free-surface region
-///   (session 8, 1:15 beach, H/h 0.3, 20 per depth, 1 thread): the front passes 45 degrees at
-///   x 7.15 m (H_b/h_b 1.94) and no overturning lip is detected (spilling), where the run
-///   without shifting overturns at x 7.58 m (H_b/h_b 3.58, plunging); the bed-layer ratio
-///   reaches 1.28 at some output (1.03 without), at 1.3 times the CPU time.
+///   (session 8, 1:15 beach, H/h 0.3, 20 per depth, outputs every 0.04 s, 1 thread): the
+///   surface folds over at x 7.60 m (2.96 s, lip 0.055 m) as it does without shifting (x
+///   7.58 m, 2.96 s, lip 0.055 m), but no output sees the lip tip over the face (no open
+///   cavity), so the break rule falls back to the front slope: x 7.15 m, H_b/h_b 1.94,
+///   spilling, against 3.58, plunging, without shifting; the bed-layer ratio reaches 1.28 at
+///   some output (1.03 without), at 1.3 times the CPU time.
 /// - density range 0.7-1.3 rho0 before a run counts as diverged (DualSPHysics' `RhopOutMin/Max`
 ///   700/1300): the thin swash tongue on a beach stretches single particles below 0.8 rho0
 ///   (measured, session 3: one swash particle at 799 kg/m^3 stopped the default site's draft
