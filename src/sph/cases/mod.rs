@@ -382,9 +382,11 @@ pub fn build_case(name: &str, overrides: &[(String, String)]) -> Result<Case, Sp
 ///   (session 8, 1:15 beach, H/h 0.3, 20 per depth, outputs every 0.04 s, 1 thread): the
 ///   surface folds over at x 7.60 m (2.96 s, lip 0.055 m) as it does without shifting (x
 ///   7.58 m, 2.96 s, lip 0.055 m), but no output sees the lip tip over the face (no open
-///   cavity), so the break rule falls back to the front slope: x 7.15 m, H_b/h_b 1.94,
-///   spilling, against 3.58, plunging, without shifting; the bed-layer ratio reaches 1.28 at
-///   some output (1.03 without), at 1.3 times the CPU time.
+///   cavity; also with outputs every 0.01 s: folded at 2.95-2.96 s, no cavity), so the break
+///   rule falls back to the front slope: x 7.15 m, H_b/h_b 1.94 (0.01 s outputs: 6.89 m,
+///   1.39), spilling, against 3.58, plunging, without shifting (the same at either
+///   interval); the bed-layer ratio reaches 1.28 at some output (1.03 without), at 1.3 times
+///   the CPU time. Shifting keeps the lip on the face; it stays off for the beaches.
 /// - density range 0.7-1.3 rho0 before a run counts as diverged (DualSPHysics' `RhopOutMin/Max`
 ///   700/1300): the thin swash tongue on a beach stretches single particles below 0.8 rho0
 ///   (measured, session 3: one swash particle at 799 kg/m^3 stopped the default site's draft
