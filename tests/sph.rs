@@ -460,6 +460,61 @@ fn issue_5_dambreak_coarse_front() {
     }
 }
 
+/// The lowest fluid particle of the surge's tip (its last 10 spacings) over the floor's face,
+/// in spacings, after a coarse dam break (a/28.6, to t = 0.2 s, T = 2.6) with `wall_pressure`.
+fn surge_tip_height_over_floor(wall_pressure: &str) -> f64 {
+    let dp = 0.002;
+    let mut c = case(
+        "dambreak",
+        &[
+            ("dp_m", "0.002"),
+            ("t_end_s", "0.2"),
+            ("wall_pressure", wall_pressure),
+            ("threads", "1"),
+        ],
+    );
+    run(&mut c, &RunOptions::default(), None).expect("dam break runs");
+    let (f, b) = (&c.world.fluid, &c.world.bound);
+    let front = f.x.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    // the floor's top row under the surge (the tank's walls are at x = 0 and far beyond it)
+    let face = (0..b.len())
+        .filter(|&j| b.x[j] > 0.1 && b.x[j] < front && b.z[j] < 0.01)
+        .map(|j| b.z[j])
+        .fold(f64::NEG_INFINITY, f64::max)
+        + 0.5 * dp;
+    let low = (0..f.len())
+        .filter(|&i| f.x[i] > front - 10.0 * dp)
+        .map(|i| f.z[i])
+        .fold(f64::INFINITY, f64::min);
+    eprintln!(
+        "{wall_pressure} walls: front {front:.4} m, tip's lowest particle {:.2} dp over the floor face",
+        (low - face) / dp
+    );
+    (low - face) / dp
+}
+
+/// The surge's tip over the dry floor rides on the dynamic boundary's pressure cushion: the
+/// continuity density of the wall particles it passes is compressed by the approaching water
+/// and the tip's few particles are held ~1.5 dp over the face (a resting lattice's first row
+/// is at 0.5 dp). The bed friction (`bed_friction_cf`), carried by the wall's kernel fraction,
+/// then barely reaches it (Wendland C2, h = 1.5 dp: W at 2.25 dp from the top wall row is 3 % of
+/// its value at 1 dp). With the pressure extrapolated from the fluid (Adami et al. 2012) the
+/// wall follows the thin layer and the tip rests on the face. Measured (session 9, this set-up):
+/// continuity 1.46-1.67 dp from t = 0.05 to 0.21 s, extrapolated 0.28-0.56 dp; the same front
+/// (0.263 against 0.264 m at 0.21 s: the cushion does not change the frictionless surge). The
+/// Synolakis swash showed the same (1.72-1.85 dp against 0.0-0.8 dp), which is why that case
+/// uses the extrapolated walls (cases/synolakis.rs).
+#[test]
+fn issue_5_surge_tip_hovers_on_continuity_walls_and_rests_on_extrapolated_ones() {
+    let cont = surge_tip_height_over_floor("continuity");
+    let extr = surge_tip_height_over_floor("extrapolated");
+    assert!(cont > 1.2, "continuity walls: tip {cont} dp over the face");
+    assert!(
+        extr > 0.0 && extr < 0.8,
+        "extrapolated walls: tip {extr} dp"
+    );
+}
+
 fn seiche_period(kv: &[(&str, &str)]) -> (f64, f64) {
     let mut c = case("seiche", kv);
     let s = run(&mut c, &RunOptions::default(), None).expect("seiche runs");
