@@ -233,32 +233,21 @@ fn issue_6_plane_beach_1_15_plunges_at_the_breaker_index() {
 #[test]
 #[ignore]
 fn issue_6_synolakis_profiles_and_runup() {
-    // d/20 with h = 1.5 dp (9,196 particles; 430 s CPU, 8 min wall on 1 thread of the shared
-    // 2-core machine, session 4): the one resolution measured that meets the issue's bounds,
-    // and only as a crossing, not a converged result. Run-up is the tongue tip's
-    // (`synolakis::tongue_tip`); the lab R/d = 0.545 is the power-law fit through the breaking
-    // lab points (REFERENCES.md 6). Measured, session 4 (RMS of eta/d at t* = 15 and 20,
-    // maximum run-up R/d, breaker type):
-    //   d/10, h = 2 dp:   0.019, 0.041, 0.182 (-67 %)  no break detected
-    //   d/15, h = 2 dp:   0.015, 0.031, 0.377 (-31 %)  spilling
-    //   d/20, h = 2 dp:   0.014, 0.043, 0.504 (-7.6 %) plunging
-    //   d/15, h = 1.5 dp: 0.017, 0.026, 0.425 (-22 %)  spilling
-    //   d/20, h = 1.5 dp: 0.013, 0.0298, 0.533 (-2.3 %) spilling   <- this test
-    //   d/25, h = 1.5 dp: 0.012, 0.036, 0.701 (+29 %)  plunging
-    // and with the bed viscosity (visco_bound_factor = 1) at h = 1.5 dp: d/15 0.017, 0.018,
-    // 0.317; d/20 0.013, 0.016, 0.451 (-17 %); d/25 0.010, 0.018, 0.688 (+26 %; 0.489 when the
-    // tip needs 5 neighbours).
-    // The t* = 20 profile is the breaking front, where a lead of 0.1-0.3 d of the simulated
-    // front gives most of the RMS: it passes here by 0.0002 d. The run-up keeps rising with
-    // resolution: the leading swash clumps climb ballistically on the free-slip bed (no friction
-    // on the film, which in the lab is friction-dominated), while at coarse resolution the film
-    // rides ~1.15 h over the dynamic-boundary bed. With the beach cases' dry-gap shoreline
-    // (12 spacings) it would read 0.36 d at d/20.
-    // Session 6 (1 thread): with smooth-bed friction (bed_friction_cf 0.003) d/20 1.5 dp
-    // 0.0136, 0.0296, -5.3 %; d/25 1.5 dp 0.0119, 0.0313, +26 %: friction is not what the
-    // run-up lacks. With the `still` lattice (not the case's default) d/20 1.5 dp 0.016,
-    // 0.035, +13.9 %: outside the bounds. The breaker types above are session 4's rule (closed
-    // pockets counted); with only open lips counted d/20 breaks by the front slope (spilling).
+    // d/20 with h = 1.5 dp (9,196 particles; 533 s CPU on 1 thread, session 9) on the case's
+    // bed: wall pressure extrapolated from the fluid and smooth-bed friction C_f 0.003, so
+    // that the swash rests on the bed and feels its friction (cases/synolakis.rs, with the
+    // resolution table). Run-up is the tongue tip's (`synolakis::tongue_tip`); the lab
+    // R/d = 0.545 is the power-law fit through the breaking lab points (REFERENCES.md 6).
+    // Measured, session 9 (RMS of eta/d at t* = 15 and 20, maximum run-up R/d):
+    //   d/15: 0.018, 0.023, 0.493 (-9.6 %)
+    //   d/20: 0.014, 0.026, 0.526 (-3.6 %)   <- this test
+    //   d/25: 0.012, 0.034, 0.538 (-1.3 %)
+    //   d/30: 0.011, 0.037, 0.556 (+2.1 %)
+    // The run-up settles on the lab's (within 0.526-0.556 d from d/20 to d/30); the t* = 20
+    // RMS is the breaking front's lead, which grows with resolution and passes 0.03 d at d/25. On the
+    // dynamic boundary's continuity walls (sessions 4-8) the swash rode 1.7 dp over the bed
+    // and the run-up rose with resolution without converging (0.18 d at d/10 to 0.80 d at
+    // d/30; d/20 passed by crossing the lab value: 0.013, 0.030, 0.533).
     let mut c = case(
         "synolakis",
         &[("dp_m", "0.0075"), ("h_over_dp", "1.5"), ("threads", "1")],
@@ -273,4 +262,31 @@ fn issue_6_synolakis_profiles_and_runup() {
     assert!(e.abs() <= 0.10, "run-up error {e}");
     let bl = s.bed_layer_ratio_max.unwrap();
     assert!(bl <= 1.2, "bed layer ratio {bl}");
+}
+
+/// The Synolakis run-up at d/15, d/20 and d/25 (h = 1.5 dp, 2 threads; about 30 minutes):
+/// each within 10 % of the laboratory's, and converging (the step from d/20 to d/25 smaller
+/// than from d/15 to d/20). Measured on 1 thread (session 9): R/d 0.493, 0.526, 0.538 against
+/// the lab's 0.545 (d/30: 0.556, a step of 0.018 d: the settling is to about +-3 %, not
+/// geometric); on the continuity walls it was 0.425, 0.533, 0.701, 0.795 (cases/synolakis.rs).
+#[test]
+#[ignore = "slow: three Synolakis runs, 5,000-14,400 particles, about 30 minutes on 2 threads"]
+fn issue_6_synolakis_runup_converges() {
+    let lab = lab_runup_over_d(0.3).unwrap();
+    let mut r = Vec::new();
+    for dp in ["0.01", "0.0075", "0.006"] {
+        let mut c = case(
+            "synolakis",
+            &[("dp_m", dp), ("h_over_dp", "1.5"), ("threads", "2")],
+        );
+        let (_, s, _) = run_case(&mut c);
+        let ru = s.max_runup_m.unwrap() / 0.15;
+        eprintln!("synolakis dp {dp}: R/d {ru:.4} (lab {lab:.4})");
+        assert!((ru / lab - 1.0).abs() <= 0.10, "dp {dp}: R/d {ru} vs {lab}");
+        r.push(ru);
+    }
+    assert!(
+        (r[2] - r[1]).abs() < (r[1] - r[0]).abs(),
+        "run-up not converging: {r:?}"
+    );
 }

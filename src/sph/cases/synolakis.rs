@@ -29,56 +29,66 @@
 //! the shoreward-most fluid particle lying on the beach (within [`wet_band_m`], the larger of
 //! [`WET_DP`] spacings and 1.5 h, of the bed face) that has at least one other fluid particle
 //! within the kernel support 2h. The laboratory run-up is the highest point the water's edge
-//! reaches. In SPH the swash is a film thinner than a particle (the lab's tongue at t* = 30 is
-//! ~0.05 d thick, half a spacing at d/10), so it breaks into clumps of two to ten particles
-//! (often collapsed onto one point by the negative pressure of the film) some 10-40 spacings
-//! apart, riding about 1.15 h over the bed face (measured median 2.3-2.4 dp at h = 2 dp, 1.7 dp
-//! at h = 1.5 dp; a tenth of the d/20 swash particles ride above 2.47 dp, hence a band of
-//! 1.5 h rather than the beach cases' 2.5 dp), and the leading clump is the water's edge. A
-//! lone particle is taken for a droplet; one above the band is spray. The beach cases'
-//! shoreline ([`super::breaking`]: the last wet bin before a dry gap of 12 spacings) stops at
-//! the first gap between clumps: it reads 0.279 d instead of 0.377 d at d/15 and 0.36 d
-//! instead of 0.50 d at d/20, and jumps between clumps from one output to the next. With no
-//! gap rule the run-up rises and falls smoothly through its maximum (every output, 0.5 t*),
-//! and the maximum does not change (measured at d/10 to d/25, session 4) with a wet band of
-//! 3.5 dp, or with the edge taken as the last 5-20 cm window holding a film of 0.5-2 mm; on
-//! the free-slip bed it drops by at most 6 % when the tip needs 5 neighbours instead of 1
-//! (but see the bed-viscosity run at d/25 below).
+//! reaches. A lone particle is taken for a droplet; one above the band is spray.
 //!
-//! Resolution (session 4; RMS/d at t* = 15 and 20, maximum R/d against the lab's 0.545):
+//! **The bed: extrapolated wall pressure and smooth-bed friction (session 9, the defaults).**
+//! The laboratory run-up of this breaking wave is limited by the bed's friction on the thin
+//! swash. An independent check (a 1D nonlinear shallow-water solver, finite volumes with
+//! hydrostatic reconstruction, written for this comparison and not shipped; it gives the
+//! non-breaking H/d = 0.01 run-up 0.0408 d against Synolakis' law 0.0399 d): without friction
+//! the breaking wave's edge climbs to R/d 1.03 (the last cell wetter than 1e-3 d; 0.67 at
+//! 1e-2 d, 0.33 at 4e-2 d: the frictionless wedge thins without end), with a constant
+//! C_f = 0.001, 0.002, 0.003 to 0.60, 0.53, 0.49 (and hardly depends on the wet threshold:
+//! 0.56, 0.50, 0.46 at 1e-2 d), against the lab's 0.545. The SPH swash did not feel the
+//! bed: on the dynamic boundary's continuity walls the swash particles ride 1.7-1.85 dp over
+//! the face (a resting first row is at 0.5 dp), on the pressure cushion of the wall particles
+//! they compress as they arrive, where the wall's kernel fraction that carries the bed
+//! friction is ~3 % of its value at contact; friction (C_f 0.003) did not change the run-up
+//! (session 6), and the run-up rose with resolution towards the frictionless limit as a
+//! thinner film became representable (table: 0.18 d at d/10 to 0.80 d at d/30, +46 %). The
+//! swash also fell apart into clumps 10-40 spacings apart (the water connected to the main
+//! body by links within 2h reached only 0.19-0.25 d). With the wall pressure extrapolated
+//! from the fluid (`wall_pressure = extrapolated`, Adami et al. 2012) the swash rests on the
+//! face (0.0-0.8 dp); without friction it then climbs further (0.81 d at d/20, as the
+//! shallow-water edge does), with [`SMOOTH_BED_CF`] it stays a coherent sheet (its edge and
+//! the edge of the water connected to the main body agree within 0.6 %) and its run-up
+//! converges on the lab's (table). The same cushion under the dam break's surge:
+//! `issue_5_surge_tip_hovers_on_continuity_walls_and_rests_on_extrapolated_ones`.
 //!
-//! | d/dp | h/dp | particles | RMS t*15 | RMS t*20 | R/d | breaker |
+//! Resolution (RMS/d of the surface at t* = 15 and 20, maximum R/d against the lab's 0.545;
+//! h = 1.5 dp; 1 thread, two runs at a time):
+//!
+//! | d/dp | particles | walls, C_f | RMS t*15 | RMS t*20 | R/d | CPU |
 //! |---|---|---|---|---|---|---|
-//! | 10 | 2 | 2,297 | 0.019 | 0.041 | 0.182 | none detected |
-//! | 15 | 2 | 5,171 | 0.015 | 0.031 | 0.377 | spilling |
-//! | 20 | 2 | 9,196 | 0.014 | 0.043 | 0.504 | plunging |
-//! | 15 | 1.5 | 5,171 | 0.017 | 0.026 | 0.425 | spilling |
-//! | 20 | 1.5 | 9,196 | 0.013 | 0.030 | 0.533 | spilling |
-//! | 25 | 1.5 | 14,369 | 0.012 | 0.036 | 0.701 | plunging |
-//! | 15 | 1.5, bed viscosity | 5,171 | 0.017 | 0.018 | 0.317 | spilling |
-//! | 20 | 1.5, bed viscosity | 9,196 | 0.013 | 0.016 | 0.451 | spilling |
-//! | 25 | 1.5, bed viscosity | 14,369 | 0.010 | 0.018 | 0.688 (0.489 with 5 neighbours) | spilling |
+//! | 15 | 5,171 | extrapolated, 0.003 | 0.018 | 0.023 | 0.493 (-9.6 %) | 225 s |
+//! | 20 | 9,196 | extrapolated, 0.003 | 0.014 | 0.026 | 0.526 (-3.6 %) | 533 s |
+//! | 25 | 14,369 | extrapolated, 0.003 | 0.012 | 0.034 | 0.538 (-1.3 %) | 1,043 s |
+//! | 30 | 20,693 | extrapolated, 0.003 | 0.011 | 0.037 | 0.556 (+2.1 %) | 1,862 s |
+//! | 20 | 9,196 | extrapolated, 0 | 0.013 | 0.029 | 0.810 (+49 %) | 544 s |
+//! | 10 | 2,297 | continuity, 0 (h = 2 dp) | 0.019 | 0.041 | 0.182 | 67 s |
+//! | 15 | 5,171 | continuity, 0 | 0.017 | 0.026 | 0.425 | 180-230 s |
+//! | 20 | 9,196 | continuity, 0 | 0.013 | 0.030 | 0.533 (-2.3 %) | 507 s |
+//! | 25 | 14,369 | continuity, 0 | 0.012 | 0.036 | 0.701 (+29 %) | 988 s |
+//! | 30 | 20,693 | continuity, 0 | 0.010 | 0.037 | 0.795 (+46 %) | 1,706 s |
 //!
-//! ("bed viscosity": `visco_bound_factor = 1`, the artificial viscosity on wall pairs, which
-//! the wave cases switch off.) CPU time on 1 thread: 67 s at d/10, 180-230 s at d/15,
-//! 430-540 s at d/20, 860-890 s at d/25.
-//! The run-up does not converge: it crosses the lab value near d/20 and overshoots at d/25.
-//! Its maximum comes from the leading clumps, which climb ballistically (decelerating at
-//! g sin(beta), measured at d/25 from t* = 30 to 46.5): the free-slip bed of the wave cases
-//! has no friction on the swash, whose lab film is friction-dominated, while at coarse
-//! resolution the film's ~1.15 h hover over the bed and the missing shallow wedge hold it
-//! back. The bed viscosity brings the t* = 20 front onto the lab's and makes the tip a
-//! coherent film up to d/20 (the maximum within 2 % for 1 to 8 neighbours), but at d/25 a
-//! clump of at most five particles again slides 0.2 d higher than the film behind it. The t* = 20 profile is the breaking front; its RMS comes mostly from a lead of
-//! 0.1-0.3 d of the simulated front (with the simulated profile moved back by it the RMS is
-//! 0.017-0.020 d, and more than 0.8 d away from the front it is 0.012-0.015 d, at d/15 to
-//! d/25; the t* = 15 profile needs no shift).
+//! (Continuity rows to d/25: session 4, re-run at d/20 and d/25 in session 9 to the same
+//! numbers. Session 4 also measured h = 2 dp and the bed viscosity `visco_bound_factor = 1`
+//! on continuity walls: d/25 0.688, a clump of five particles sliding 0.2 d above the film
+//! behind it.) On the extrapolated walls with friction the run-up stays within 0.526-0.556 d
+//! (-3.6 to +2.1 % of the lab's) from d/20 to d/30: converged to about +-3 %, though not as a
+//! geometric sequence (steps 0.033, 0.012, 0.018 d from d/15; the maximum is read every
+//! 0.5 t* and moves with the particles' noise). The t* = 20 profile is the breaking front; its RMS comes mostly
+//! from a lead of the simulated front: at d/20-d/25 the lab's front is at x/d ~3.1 (eta
+//! 0.11 d) where the simulation stands 0.32-0.34 d, one point worth 0.027 d of the RMS by
+//! itself; the lead grows with resolution and the RMS passes 0.03 d at d/25 (0.037 d at d/30) (session 4: with the
+//! simulated profile moved back by the lead the RMS is 0.017-0.020 d, and more than 0.8 d away
+//! from the front 0.012-0.015 d; the t* = 15 profile needs no shift).
 
 use super::breaking::{WET_DP, col};
 use super::plane_beach::{BeachLayout, BeachProbe, beach_top_m, build_beach};
 use super::surface_fill::Lattice;
 use super::{Built, CaseKeys, CaseProbe, CaseSpec};
-use crate::sph::{SphError, SphParams, SphWorld};
+use crate::sph::{SphError, SphParams, SphWorld, WallPressure};
 use crate::waves::{SolitaryOrder, SolitaryWave};
 
 const LAB_T15: &str = include_str!("../../../data/synolakis-bp4/profile_H0.3_t15.txt");
@@ -96,11 +106,19 @@ pub(super) const SPEC: CaseSpec = CaseSpec {
     build,
 };
 
+/// Bed-friction coefficient of the laboratory's smooth beach: Blasius' smooth-wall C_f at the
+/// swash's Reynolds numbers (u ~ 1 m/s over 1-10 mm: Re 10^3-10^4, C_f 0.0025-0.004; chosen
+/// in session 6, before the runs of the module docs' table).
+pub const SMOOTH_BED_CF: f64 = 0.003;
+
 fn defaults(p: &mut SphParams) {
     super::plane_beach::defaults(p);
     // d / 10 at the lab depth; output_every_s and t_end_s are set from sqrt(d/g) in `build`
     p.dp_m = 0.015;
     p.output_every_s = 0.0;
+    // the swash on the bed, with the bed's friction (module docs: the run-up is friction-limited)
+    p.wall_pressure = WallPressure::Extrapolated;
+    p.bed_friction_cf = SMOOTH_BED_CF;
 }
 
 /// Two-column whitespace table (`#` comments skipped).
