@@ -17,7 +17,17 @@
 //! `R_nb = 2.831 sqrt(cot beta) alpha^(5/4) h` the non-breaking run-up law and
 //! `R_b = 1.109 alpha^0.582 h` the breaking-wave fit of Synolakis' 1:19.85 data (REFERENCES.md
 //! section 6): the domain is cropped to what the wave needs plus its run-up. The bed is
-//! free-slip (`visco_bound_factor = 0`, as in `solitary-tank`).
+//! free-slip (`visco_bound_factor = 0`, as in `solitary-tank`), its wall pressure by continuity
+//! (the dynamic boundary). The `synolakis` case runs its swash on walls with the pressure
+//! extrapolated from the fluid and smooth-bed friction, which its run-up needs (the swash
+//! hovers 1.7 dp over continuity walls, out of the friction's reach; `super::synolakis`
+//! docs). Here that bed changes the break (session 9, 1:15, H/h 0.3, h/dp 20, outputs every
+//! 0.02 s, 1 thread): `wall_pressure = extrapolated` with or without `bed_friction_cf = 0.003`
+//! gives no open lip over water; the break is the front passing 45 degrees at 2.62 s, x 7.00 m,
+//! H_b/h_b 1.47-1.49, spilling, where the continuity walls plunge with an open lip at 2.96 s,
+//! x 7.58 m (3.58). The lip forms within two spacings of the bed (0.029 m of water at
+//! dp 0.015 m), where the bed's treatment is not resolved; the continuity walls stay the
+//! default here.
 //!
 //! Defaults: h = 0.3 m (the study's tank), alpha = 0.3, cot beta = 15 (the issue's
 //! verification beach), dp = h / 15, outputs every 0.04 s (about 3 spacings of crest travel);
