@@ -218,7 +218,10 @@ fn issue_6_plane_beach_1_15_plunges_at_the_breaker_index() {
     // 2.15; outputs every 0.04 s, 371 s on 1 thread; frames: a lip thrown over the face at 2.96 s, a closed curl at
     // 3.04 s), where `square` needs h/dp 32: it now fails on the band alone. At h/dp 32 on
     // `still` (21,062 particles, 1,353 s): the open lip at 3.00 s, x 7.67 m over 0.023 m
-    // (H_b/h_b 4.58): the lip moves 0.09 m from h/dp 20 to 32.
+    // (H_b/h_b 4.58): the lip moves 0.09 m from h/dp 20 to 32. Session 10: on extrapolated
+    // walls the lip opens from h/dp 30 (3.02 s, 7.68 m, 4.41; h/dp 40: 2.98 s, 7.60 m, 3.87;
+    // the front turns vertical over 3.48 and 2.95 times its depth), so neither bed meets the
+    // band (next test; table in cases/plane_beach.rs).
     let (_, s) = plane_beach_15("0.015");
     assert!(s.broke, "{s:?}");
     assert_eq!(s.break_rule, Some("overturning"), "{s:?}");
@@ -226,6 +229,42 @@ fn issue_6_plane_beach_1_15_plunges_at_the_breaker_index() {
     let ratio = s.break_ratio().unwrap();
     assert!((0.7..=1.3).contains(&ratio), "H_b/h_b = {ratio}: {s:?}");
     // no toothpaste jet under the crest up to breaking
+    let bl = s.bed_layer_ratio_max.unwrap();
+    assert!(bl <= 1.2, "bed layer ratio {bl}");
+}
+
+/// The 1:15 beach (H/h 0.3) on the bed the `synolakis` case runs on, walls whose pressure is
+/// extrapolated from the fluid (Adami et al. 2012), at h/dp 30: it plunges with an open lip over
+/// water, as the default continuity walls do from h/dp 20. At h/dp 20 this bed shows no open
+/// lip (the lip forms within two spacings of the bed; cases/plane_beach.rs). Measured as a CLI
+/// run of this configuration (session 10, 18,511 particles, 2,031 s on 1 thread): open lip at
+/// 3.02 s, x 7.68 m over 0.023 m of water (H_b/h_b 4.41), bed layer 1.12; the continuity walls'
+/// lip at h/dp 32 was at 3.00 s, x 7.67 m, and this bed's at h/dp 40 at 2.98 s, x 7.60 m. The
+/// break-index band is the other test's (it fails on both beds).
+#[test]
+#[ignore = "slow: 18,500 particles over 5.7 s, about 35 minutes on 1 thread"]
+fn issue_6_plane_beach_1_15_plunges_on_extrapolated_walls() {
+    let mut c = case(
+        "plane-beach",
+        &[
+            ("dp_m", "0.01"),
+            ("threads", "1"),
+            ("output_every_s", "0.02"),
+            ("wall_pressure", "extrapolated"),
+        ],
+    );
+    let (_, s, json) = run_case(&mut c);
+    eprintln!(
+        "plane-beach h/dp 30, extrapolated walls: {}",
+        serde_json::Value::Object(json)
+    );
+    assert!(s.broke, "{s:?}");
+    assert_eq!(s.break_rule, Some("overturning"), "{s:?}");
+    assert_eq!(s.breaker_type, "plunging", "{s:?}");
+    assert!(s.overturned, "{s:?}");
+    // over water, before the still shoreline (7.93 m)
+    let hb = s.break_depth_m.unwrap();
+    assert!(hb > 0.0, "{s:?}");
     let bl = s.bed_layer_ratio_max.unwrap();
     assert!(bl <= 1.2, "bed layer ratio {bl}");
 }

@@ -26,8 +26,29 @@
 //! gives no open lip over water; the break is the front passing 45 degrees at 2.62 s, x 7.00 m,
 //! H_b/h_b 1.47-1.49, spilling, where the continuity walls plunge with an open lip at 2.96 s,
 //! x 7.58 m (3.58). The lip forms within two spacings of the bed (0.029 m of water at
-//! dp 0.015 m), where the bed's treatment is not resolved; the continuity walls stay the
-//! default here.
+//! dp 0.015 m), where the bed's treatment is not resolved. From h/dp 30 it no longer matters
+//! (extrapolated rows: sessions 9-10, frictionless, outputs every 0.02 s, 1 thread at h/dp 20
+//! and 30, 2 threads at 40; continuity rows: sessions 6-8, see the ignored
+//! `issue_6_plane_beach_1_15_plunges_at_the_breaker_index`; open lip = the first output with
+//! the tip over the face, "vertical" = the first output with front slope > 3):
+//!
+//! | walls | h/dp | particles | open lip: t, x, h_b, H_b/h_b | front vertical: t, x, H_b/h_b | CPU |
+//! |---|---|---|---|---|---|
+//! | continuity | 20 | | 2.96 s, 7.58 m, 0.029 m, 3.58 | | 371 s |
+//! | continuity | 32 | 21,062 | 3.00 s, 7.67 m, 0.023 m, 4.58 | | 1,353 s |
+//! | extrapolated | 20 | | none (spilling: 45 degrees at 2.62 s, 7.00 m, 1.47) | | |
+//! | extrapolated | 30 | 18,511 | 3.02 s, 7.68 m, 0.023 m, 4.41 | 2.92 s, 7.52 m, 3.48 | 2,031 s |
+//! | extrapolated | 40 | 32,910 | 2.98 s, 7.60 m, 0.028 m, 3.87 | 2.86 s, 7.42 m, 2.95 | stopped at 4.4 s, after the break |
+//!
+//! The lip opens within 7.58-7.68 m (0.023-0.029 m of still water) on either bed at every
+//! resolution that opens it; the extrapolated bed moves it 0.08 m offshore from h/dp 30 to 40,
+//! so it is converged to about 0.1 m (8 spacings at h/dp 30; 1.4 % of the crest's 5.7 m of
+//! travel) and 0.005 m of break depth, which is what H_b/h_b's spread reflects. The front turns
+//! vertical over 2.95-3.5 times its depth, the solitary-wave index on 1:15 (SPM 1984 via CEM:
+//! 3.07; Grilli et al. 1997, recalled: 2.76). The continuity walls stay the default here,
+//! the cheaper treatment that opens the lip at h/dp 20. (On the `profile` case's default
+//! site the two beds break alike, but the extrapolated bed's run failed later in the swash:
+//! [`super::profile_case`] docs.)
 //!
 //! Defaults: h = 0.3 m (the study's tank), alpha = 0.3, cot beta = 15 (the issue's
 //! verification beach), dp = h / 15, outputs every 0.04 s (about 3 spacings of crest travel);

@@ -33,6 +33,21 @@
 //!   coarse spacing can still be the highest one on the bar, is not taken for it.
 //!
 //! The JSON `setup` object reports every choice and why.
+//!
+//! **The bed.** Continuity walls (the dynamic boundary's; the plane beach's default). With the
+//! realistic train (H 2.1 m, T 13.3 s at 8.5 m, 10 per height, the ignored
+//! `issue_6_profile_realistic_train_plunges_on_the_default_site`'s settings; session 10,
+//! 15,840 particles) they plunge at 43.0 s, x 127.8 m, H_b/h_b 0.87 (1,675 s CPU on 2 threads),
+//! the minimum density never below 982 kg/m3. On `wall_pressure = extrapolated` (the
+//! `synolakis` bed) the break is the same, 42.75 s, x 127.3 m, H_b/h_b 0.81 (the break
+//! depth, 2.46 m, is 11 spacings: the bed's treatment is resolved), but the swash film's
+//! density sagged to 830-860 kg/m3 from 37 s, and at 47.4 s a lone particle on the beach top
+//! (no fluid neighbour within 2h, wall particles 1.75 dp below) fell below the equation of
+//! state's 700 kg/m3 and stopped the run (exit 1, last good frame, `divergence.txt`). The
+//! extrapolated walls, whose pressure is clamped at zero, do not resist a stretched
+//! one-particle film's tension as the continuity walls do; a bed for every beach needs that
+//! fixed first (a lone droplet's density reset to the surface's, or the film's tension
+//! clamped).
 
 use super::breaking::{BREAKING_HEADER, BreakerReference, BreakingTracker, CrestPath, col};
 use super::surface_fill::fill_under_surface;
