@@ -83,6 +83,12 @@
 //! itself; the lead grows with resolution and the RMS passes 0.03 d at d/25 (0.037 d at d/30) (session 4: with the
 //! simulated profile moved back by the lead the RMS is 0.017-0.020 d, and more than 0.8 d away
 //! from the front 0.012-0.015 d; the t* = 15 profile needs no shift).
+//!
+//! The swash film on this bed keeps its density: the d/20 run's minimum over the whole run was
+//! 988.7 kg/m3 (session 10; the same RMS and run-up to four digits). Without friction the
+//! extrapolated walls let a stretched film's density fall: on the `profile` case's site it
+//! sagged to 830 kg/m3 and a lone particle reached the equation of state's 700 kg/m3
+//! ([`super::profile_case`] docs).
 
 use super::breaking::{WET_DP, col};
 use super::plane_beach::{BeachLayout, BeachProbe, beach_top_m, build_beach};
