@@ -148,6 +148,8 @@ pub fn run(args: SphArgs) -> Result<(), CliError> {
         }
         m.insert("dp_m".into(), case.world.params.dp_m.into());
         m.insert("c0_m_s".into(), case.world.consts.eos.c0.into());
+        // particle-steps at which a droplet's tension was released (sph::droplets)
+        m.insert("droplet_resets".into(), case.world.droplet_resets.into());
         for (k, v) in summary.scalars {
             m.insert(k, v);
         }
@@ -165,6 +167,7 @@ pub fn run(args: SphArgs) -> Result<(), CliError> {
             out.map(|o| format!(", output in {}", o.display()))
                 .unwrap_or_default()
         );
+        eprintln!("  droplet_resets = {}", case.world.droplet_resets);
         for (k, v) in summary.scalars {
             eprintln!("  {k} = {v}");
         }

@@ -33,6 +33,8 @@ struct Header {
     diss_bits: u64,
     #[serde(default)]
     wall_work_bits: u64,
+    #[serde(default)]
+    droplet_resets: u64,
     last_bits: [u64; 5],
     pc_started: bool,
     n_fluid: usize,
@@ -62,6 +64,7 @@ pub fn encode(case: &str, overrides: &[(String, String)], w: &SphWorld, rs: &Run
         step: w.step,
         diss_bits: w.dissipated_j.to_bits(),
         wall_work_bits: w.wall_work_j.to_bits(),
+        droplet_resets: w.droplet_resets,
         last_bits: [l.a_max, l.sig_max, l.v_max, l.loss_w, l.wall_pot_j].map(f64::to_bits),
         pc_started: w.pc_started,
         n_fluid: w.fluid.len(),
@@ -223,6 +226,7 @@ pub fn restore(path: &Path, bytes: &[u8], w: &mut SphWorld) -> Result<RunState, 
     w.step = hdr.step;
     w.dissipated_j = f64::from_bits(hdr.diss_bits);
     w.wall_work_j = f64::from_bits(hdr.wall_work_bits);
+    w.droplet_resets = hdr.droplet_resets;
     let l = hdr.last_bits.map(f64::from_bits);
     w.last = super::world::EvalSummary {
         a_max: l[0],

@@ -10,7 +10,9 @@
 //! derivative): predictor with the last derivatives, one evaluation at the half step,
 //! corrector to the half step, then extrapolation `y^{n+1} = 2 y^{n+1/2} - y^n`.
 //!
-//! The time step is the CFL step of [`crate::sph::timestep`]; particles are reordered by cell
+//! After the integrator, droplets (fluid particles with no fluid neighbour at the last
+//! evaluation) lose their tension ([`crate::sph::droplets`]), then shifting, damping and
+//! Shepard apply. The time step is the CFL step of [`crate::sph::timestep`]; particles are reordered by cell
 //! at the start of every step. After a step, the state is checked (NaN, density range,
 //! escape, step collapse); on failure the last good state is restored and a
 //! [`SphError::Diverged`] names the particles.
@@ -23,7 +25,7 @@ impl SphWorld {
     /// One time step of the configured integrator.
     pub fn step(&mut self) -> Result<(), SphError> {
         let (t0, step0, diss0, dt0) = (self.t_s, self.step, self.dissipated_j, self.dt_s);
-        let work0 = self.wall_work_j;
+        let (work0, drops0) = (self.wall_work_j, self.droplet_resets);
         self.sort();
         self.fluid.save_state();
         self.bound.save_state();
@@ -32,6 +34,7 @@ impl SphWorld {
             IntegratorKind::PredictorCorrector => self.step_predictor_corrector(),
         };
         let res = res.and_then(|dt| {
+            self.dissipated_j += self.apply_droplet_floor();
             self.dissipated_j += self.apply_shifting(dt);
             self.apply_settling();
             self.apply_damping(dt);
@@ -53,6 +56,7 @@ impl SphWorld {
             self.step = step0;
             self.dissipated_j = diss0;
             self.wall_work_j = work0;
+            self.droplet_resets = drops0;
             self.dt_s = dt0;
             return Err(match e {
                 SphError::Diverged {

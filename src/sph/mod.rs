@@ -18,6 +18,7 @@ pub mod cases;
 pub mod checkpoint;
 pub mod damping;
 pub mod diagnostics;
+pub mod droplets;
 pub mod energy;
 pub mod equations;
 mod error;

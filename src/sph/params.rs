@@ -117,6 +117,11 @@ pub struct SphParams {
     pub density_diffusion: DensityDiffusion,
     /// Density diffusion coefficient delta. Default 0.1.
     pub delta: f64,
+    /// Droplets hold no tension: a fluid particle with no fluid neighbour within the kernel
+    /// support has its density raised to rho0 whenever it falls below
+    /// ([`crate::sph::droplets`]). Default on; `--set droplets=continuity` leaves every density
+    /// to the continuity equation.
+    pub droplet_floor: bool,
     /// XSPH coefficient epsilon (BRIEF eq. 13); 0 disables. Default 0.
     pub xsph_eps: f64,
     /// Shepard density re-initialisation every this many steps; 0 disables. Default 0.
@@ -187,6 +192,7 @@ impl Default for SphParams {
             bed_friction_cf: 0.0,
             density_diffusion: DensityDiffusion::Fourtakas,
             delta: 0.1,
+            droplet_floor: true,
             xsph_eps: 0.0,
             shepard_every: 0,
             shifting: 0.0,
@@ -318,6 +324,7 @@ impl SphParams {
                 ][choice(value, &["none", "molteni-colagrossi", "fourtakas"])?]
             }
             "delta" => self.delta = nonneg(value)?,
+            "droplets" => self.droplet_floor = choice(value, &["continuity", "floor"])? == 1,
             "xsph" | "xsph_eps" => self.xsph_eps = nonneg(value)?,
             "shepard_every" => self.shepard_every = int(value)? as u32,
             "shifting" => self.shifting = nonneg(value)?,

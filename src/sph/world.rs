@@ -71,6 +71,8 @@ pub struct SphWorld {
     pub dissipated_j: f64,
     /// Work done on the fluid by moving boundaries so far, J per metre.
     pub wall_work_j: f64,
+    /// Droplet density resets so far (particle-steps, [`crate::sph::droplets`]).
+    pub droplet_resets: u64,
     /// Summary of the last evaluation (the predictor-corrector's step uses it).
     pub last: EvalSummary,
     /// Whether the predictor-corrector has its first derivative.
@@ -205,6 +207,7 @@ impl SphWorld {
             step: 0,
             dissipated_j: 0.0,
             wall_work_j: 0.0,
+            droplet_resets: 0,
             last: EvalSummary::default(),
             pc_started: false,
             dt_s: 0.0,

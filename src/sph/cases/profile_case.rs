@@ -43,11 +43,14 @@
 //! depth, 2.46 m, is 11 spacings: the bed's treatment is resolved), but the swash film's
 //! density sagged to 830-860 kg/m3 from 37 s, and at 47.4 s a lone particle on the beach top
 //! (no fluid neighbour within 2h, wall particles 1.75 dp below) fell below the equation of
-//! state's 700 kg/m3 and stopped the run (exit 1, last good frame, `divergence.txt`). The
-//! extrapolated walls, whose pressure is clamped at zero, do not resist a stretched
-//! one-particle film's tension as the continuity walls do; a bed for every beach needs that
-//! fixed first (a lone droplet's density reset to the surface's, or the film's tension
-//! clamped).
+//! state's 700 kg/m3 and stopped the run (exit 1, last good frame, `divergence.txt`): by the
+//! continuity equation a particle that leaves the water loses its neighbours' share of its
+//! density, and the extrapolated walls, whose pressure is clamped at zero, do not pull it back.
+//! Since session 11 a droplet holds no tension ([`crate::sph::droplets`], on by default): the
+//! same extrapolated run then goes to its end (50.4 s) with the minimum density never below
+//! 985 kg/m3, and the break is unchanged to the digit (42.75 s, x 127.3 m, H_b/h_b 0.81;
+//! 1,846 s CPU on 2 threads). The case keeps the continuity walls: both beds break alike here,
+//! and the resolution study was made on them.
 
 use super::breaking::{BREAKING_HEADER, BreakerReference, BreakingTracker, CrestPath, col};
 use super::surface_fill::fill_under_surface;

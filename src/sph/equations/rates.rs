@@ -119,6 +119,8 @@ pub struct FluidRate {
     /// `[u, w, rho]`, each `[d/dx, d/dz]` (1/s, 1/s, kg/m^4; 0 unless the shifting's Taylor
     /// correction is on).
     pub grad: [[f64; 2]; 3],
+    /// No fluid neighbour within the kernel support (a droplet, [`crate::sph::droplets`]).
+    pub lone: bool,
 }
 
 /// The rates of fluid particle `i` (see the module doc). `tau` holds per-fluid-particle SPS
@@ -164,6 +166,7 @@ pub fn fluid_rate<K: Kernel>(
     let mut grad = [[0.0f64; 2]; 3];
     let fric = c.friction_k > 0.0;
     let (mut fb, mut fn_x, mut fn_z) = (0.0, 0.0, 0.0);
+    let mut lone = true;
 
     // fluid neighbours
     for (a, e, ox) in grid.block(f.cell[i], fstarts) {
@@ -181,6 +184,7 @@ pub fn fluid_rate<K: Kernel>(
             if !(r2 < s2 && r2 > 0.0) {
                 continue;
             }
+            lone = false;
             let r = r2.sqrt();
             let fac = k.grad_factor(r);
             let du = ui - us[j];
@@ -403,6 +407,7 @@ pub fn fluid_rate<K: Kernel>(
         gn_z: m * gn_z,
         div_r: m * div_r,
         grad: grad.map(|g| [m * g[0], m * g[1]]),
+        lone,
     }
 }
 
