@@ -282,6 +282,9 @@ fn issue_6_synolakis_profiles_and_runup() {
     //   d/20: 0.014, 0.026, 0.526 (-3.6 %)   <- this test
     //   d/25: 0.012, 0.034, 0.538 (-1.3 %)
     //   d/30: 0.011, 0.037, 0.556 (+2.1 %)
+    // Session 11, with the droplet rule (sph::droplets, default since): d/20, run as this test:
+    // 0.0138, 0.0264, 0.508 (-6.8 %), bed layer 0.98, 865 s sharing the machine; d/25 (CLI):
+    // 0.012, 0.034, 0.556 (+2.0 %).
     // The run-up settles on the lab's (within 0.526-0.556 d from d/20 to d/30); the t* = 20
     // RMS is the breaking front's lead, which grows with resolution and passes 0.03 d at d/25. On the
     // dynamic boundary's continuity walls (sessions 4-8) the swash rode 1.7 dp over the bed
@@ -311,6 +314,10 @@ fn issue_6_synolakis_profiles_and_runup() {
 /// the bound for a test); on the continuity walls it was 0.425, 0.533, 0.701, 0.795
 /// (cases/synolakis.rs). Run as this test (session 10, 2 threads, 2,067 s sharing the machine
 /// with another run): 0.5257 and 0.5384, the 1-thread numbers to three digits.
+/// Since session 11's droplet rule (`sph::droplets`, on by default) this fails on the second
+/// condition: R/d 0.508 at d/20 (run as the other test) and 0.556 at d/25 (CLI run, 1 thread),
+/// each within 10 % of the lab's but 9.4 % apart; d/30 was not re-run with the rule (the
+/// session ran out of time): whether the rule lets the run-up settle from d/25 is open.
 #[test]
 #[ignore = "slow: two Synolakis runs, 9,200 and 14,400 particles, about 15 minutes on 2 threads"]
 fn issue_6_synolakis_runup_converges() {

@@ -303,23 +303,30 @@ fn issue_6_profile_realistic_train_plunges_on_the_default_site() {
     );
 }
 
-/// Issue 6's resolution study of the profile case: the pipeline's SPH scenario (H 2.0 m, T 13 s
-/// from the default site's 8.53 m end of the H2.0_T13_D90 profile) at 6, 8 and 10 particles
-/// per height with the standard preset's other keys. Measured (session 5, 2 threads; break =
-/// first overturning frame of the analysed crest, outputs every 0.25 s, in which the crest
-/// moves ~1.6 m):
+/// Issue 6's resolution study of the profile case, on the issue's case: the study's realistic
+/// train (H 2.1 m, T 13.3 s at 8.5 m) over the default site's `H2.0_T13_D90` profile at 6, 8
+/// and 10 particles per height, with the other keys of the realistic-train test above (h = 2 dp,
+/// CFL 0.3, outputs every 0.25 s, in which the crest moves ~1.6 m; break = the first output
+/// with an open lip over the analysed crest). Measured (session 11, this configuration as CLI
+/// runs, 1 thread each, two at a time; continuity walls, the case's default):
 ///
-/// | per height | particles | break t (s) | break x (m) | depth h_b (m) | peak H/h |
-/// |---|---|---|---|---|---|
-/// | 6 | 5,788 | 43.75 | 132.7 | 2.23 | 0.87 |
-/// | 8 | 10,298 | 42.50 | 125.3 | 2.38 | 0.95 |
-/// | 10 | 16,097 | 42.00 | 122.1 | 2.43 | 0.89 |
-/// | 12 | 23,184 | 41.75 | 120.8 | 2.45 | 0.93 |
+/// | per height | particles | dp (m) | break t (s) | break x (m) | h_b (m) | H_b (m) | H_b/h_b | peak H/h | bed layer | CPU |
+/// |---|---|---|---|---|---|---|---|---|---|---|
+/// | 6 | 5,696 | 0.381 | 44.25 | 136.4 | 2.30 | 1.67 | 0.73 | 0.89 | 0.98 | 303 s |
+/// | 8 | 10,134 | 0.285 | 43.50 | 131.0 | 2.41 | 1.85 | 0.77 | 0.95 | 0.91 | 963 s |
+/// | 10 | 15,840 | 0.228 | 43.00 | 127.8 | 2.45 | 2.13 | 0.87 | 0.93 | 0.95 | 1,548 s |
+/// | 12 | 22,814 | 0.190 | 42.75 | 126.6 | 2.47 | 2.16 | 0.87 | 0.94 | 0.94 | 3,093 s |
 ///
-/// The break point converges (steps 7.4, 3.2, 1.3 m: a ratio ~0.42 per step, Richardson
-/// limit ~119.9 m: 10 per height is within 2.2 m = 1.8 % of it, 12 within 0.9 m); the peak crest height scatters by +-4 % (one output in 0.25 s near the
-/// break). The test runs 6, 8 and 10 (about 25 minutes) and asserts that the steps shrink and
-/// that 8 to 10 moves the break by less than 2.5 outputs of travel (4 m).
+/// The break point converges (steps 5.5, 3.2 and 1.1 m; Richardson limit from 8, 10, 12
+/// ~126.0 m, 10 per height within 1.8 m = 1.4 % of it), and so do the break depth (steps 0.11,
+/// 0.05, 0.02 m) and height (0.18, 0.29, 0.03 m; H_b/h_b 0.73, 0.77, 0.87, 0.87; the lip is
+/// read once per output, while the crest grows fast just before it opens). The test runs 6, 8
+/// and 10 (12 costs twice 10). No droplet was reset in any of them
+/// (`sph::droplets`: on these walls no particle leaves the water below rho0). The pipeline's
+/// H 2.0 m, T 13 s scenario (session 5, before only an open lip counted as a break) moved
+/// 7.4, 3.2 and 1.3 m from 6 to 8, 10 and 12 per height. The test asserts that the steps in
+/// position and depth shrink and that 8 to 10 moves the break by less than 2.5 outputs of
+/// travel (4 m).
 #[test]
 #[ignore = "slow: 6, 8 and 10 particles per height on the default site's profile, about 25 minutes on 2 threads; cargo test --release -- --ignored sph_profile"]
 fn issue_6_profile_resolution_study_converges() {
@@ -332,8 +339,9 @@ fn issue_6_profile_resolution_study_converges() {
             "profile",
             &sets(&[
                 ("profile", prof.to_str().unwrap()),
-                ("height_m", "2"),
-                ("period_s", "13"),
+                ("height_m", "2.1"),
+                ("period_s", "13.3"),
+                ("seaward_depth_m", "8.5"),
                 ("particles_per_height", n),
                 ("output_every_s", "0.25"),
                 ("cfl", "0.3"),

@@ -65,12 +65,19 @@
 //! | 25 | 14,369 | extrapolated, 0.003 | 0.012 | 0.034 | 0.538 (-1.3 %) | 1,043 s |
 //! | 30 | 20,693 | extrapolated, 0.003 | 0.011 | 0.037 | 0.556 (+2.1 %) | 1,862 s |
 //! | 20 | 9,196 | extrapolated, 0 | 0.013 | 0.029 | 0.810 (+49 %) | 544 s |
+//! | 20, droplet rule | 9,196 | extrapolated, 0.003 | 0.014 | 0.026 | 0.508 (-6.8 %) | 865 s wall, sharing |
+//! | 25, droplet rule | 14,369 | extrapolated, 0.003 | 0.012 | 0.034 | 0.556 (+2.0 %) | 1,373 s |
 //! | 10 | 2,297 | continuity, 0 (h = 2 dp) | 0.019 | 0.041 | 0.182 | 67 s |
 //! | 15 | 5,171 | continuity, 0 | 0.017 | 0.026 | 0.425 | 180-230 s |
 //! | 20 | 9,196 | continuity, 0 | 0.013 | 0.030 | 0.533 (-2.3 %) | 507 s |
 //! | 25 | 14,369 | continuity, 0 | 0.012 | 0.036 | 0.701 (+29 %) | 988 s |
 //! | 30 | 20,693 | continuity, 0 | 0.010 | 0.037 | 0.795 (+46 %) | 1,706 s |
 //!
+//! (Rows without "droplet rule": session 9, before droplets lost their tension by default,
+//! [`crate::sph::droplets`]. With the rule, session 11: the profiles are the same to three
+//! digits and the run-up moves -3.4 % at d/20 and +3.3 % at d/25, 804 droplet resets at d/25, minimum density 990.6 kg/m3; the two are
+//! now 9.4 % apart, where they were 2.3 %: the swash tip's particles, which held tension
+//! against the bed, now sit on it at zero pressure.)
 //! (Continuity rows to d/25: session 4, re-run at d/20 and d/25 in session 9 to the same
 //! numbers. Session 4 also measured h = 2 dp and the bed viscosity `visco_bound_factor = 1`
 //! on continuity walls: d/25 0.688, a clump of five particles sliding 0.2 d above the film
@@ -83,11 +90,17 @@
 //! itself; the lead grows with resolution and the RMS passes 0.03 d at d/25 (0.037 d at d/30) (session 4: with the
 //! simulated profile moved back by the lead the RMS is 0.017-0.020 d, and more than 0.8 d away
 //! from the front 0.012-0.015 d; the t* = 15 profile needs no shift).
+//! The 1D shallow-water solver cannot tell a bore-speed error from an early break here (session
+//! 11, the solver re-written for the check, dx 0.04 d, C_f 0.003): without dispersion the hump
+//! steepens from the start, is a bore by t* = 15 at x/d ~6.0 where the lab's front is at ~7.5,
+//! and at t* = 20 its bore stands at x/d ~1.8 (0.20 d high), 1.2 d ahead of the lab's; its RMS
+//! against the lab is 0.072 d at t* = 15 and 0.061 d at t* = 20, two to five times the SPH's.
+//! The SPH front's lead (about a quarter of a depth) needs a dispersive reference (Boussinesq).
 //!
 //! The swash film on this bed keeps its density: the d/20 run's minimum over the whole run was
-//! 988.7 kg/m3 (session 10; the same RMS and run-up to four digits). Without friction the
-//! extrapolated walls let a stretched film's density fall: on the `profile` case's site it
-//! sagged to 830 kg/m3 and a lone particle reached the equation of state's 700 kg/m3
+//! 988.7 kg/m3 (session 10, before the droplet rule; the same RMS and run-up to four digits).
+//! Without friction, on the `profile` case's site, the extrapolated walls let droplets' density
+//! fall until one reached the equation of state's 700 kg/m3; the droplet rule fixed that
 //! ([`super::profile_case`] docs).
 
 use super::breaking::{WET_DP, col};
