@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use surfbreak::sph::cases::MARTIN_MOYCE_SQUARE;
+use surfbreak::sph::cases::{MARTIN_MOYCE_SQUARE, MARTIN_MOYCE_SQUARE_HEIGHT};
 use surfbreak::sph::diagnostics::{diagnostics, momentum};
 use surfbreak::sph::energy::energy;
 use surfbreak::sph::{Case, RunOptions, SphWorld, build_case, run};
@@ -243,7 +243,9 @@ fn issue_5_diffusion_lowers_a_lone_overdense_particle() {
     assert!(w.fluid.drho[i] < 0.0, "D_a = {}", w.fluid.drho[i]);
 }
 
-fn dambreak_front(c: &mut Case) -> Vec<(f64, f64)> {
+/// The dam break's `front.csv` rows in Martin and Moyce's variables for a = 2.25 in:
+/// `[t sqrt(g/a), front / a, column height / a]`, with the clustering check of the issue.
+fn dambreak_rows(c: &mut Case) -> Vec<[f64; 3]> {
     let a = 0.05715;
     let g = 9.81f64;
     let s = run(c, &RunOptions::default(), None).expect("dam break runs");
@@ -253,16 +255,78 @@ fn dambreak_front(c: &mut Case) -> Vec<(f64, f64)> {
     s.state
         .probe
         .iter()
-        .map(|r| (r[0] * (g / a).sqrt(), r[1] / a))
+        .map(|r| [r[0] * (g / a).sqrt(), r[1] / a, r[2] / a])
         .collect()
+}
+
+fn dambreak_front(c: &mut Case) -> Vec<(f64, f64)> {
+    dambreak_rows(c).iter().map(|r| (r[0], r[1])).collect()
+}
+
+/// Linear interpolation of `(x, y)` samples with x increasing; `None` outside.
+fn interp(rows: &[(f64, f64)], x: f64) -> Option<f64> {
+    rows.windows(2)
+        .find(|w| w[0].0 <= x && x <= w[1].0)
+        .map(|w| w[0].1 + (w[1].1 - w[0].1) * (x - w[0].0) / (w[1].0 - w[0].0))
+}
+
+/// Half of Martin and Moyce's quarter-inch height marks (6.35 mm), m: they timed the column's
+/// surface at the wall as it passed each mark (REFERENCES.md 1.3, 1.4), so a simulated height
+/// within half a mark of the table at every tabulated time reads the marks the experiment read.
+const HALF_HEIGHT_MARK_M: f64 = 0.5 * 0.25 * 0.0254;
+
+/// The largest |simulated - tabulated| residual column height at the wall, m, over the table's
+/// times within the run, for a table `(tau, eta / (n^2 a))`; also prints each point.
+fn column_height_error_m(rows: &[[f64; 3]], table: &[(f64, f64)], n2: f64, a: f64) -> (f64, usize) {
+    let sim: Vec<(f64, f64)> = rows.iter().map(|r| (r[0], r[2] * a)).collect();
+    let (mut worst, mut used) = (0.0f64, 0usize);
+    for &(tau, h) in table.iter().filter(|p| p.0 > 0.0) {
+        if let Some(eta) = interp(&sim, tau) {
+            let lab = h * n2 * a;
+            eprintln!(
+                "tau = {tau:.2}: eta {:.2} mm (Martin-Moyce {:.2} mm)",
+                1e3 * eta,
+                1e3 * lab
+            );
+            worst = worst.max((eta - lab).abs());
+            used += 1;
+        }
+    }
+    (worst, used)
+}
+
+/// Martin and Moyce's square column, residual height at the back wall (REFERENCES.md 1.3,
+/// two independent reproductions of their table): at a/36 to tau 3.2 the simulated column is
+/// within half a quarter-inch mark (3.2 mm) of the table at every tabulated time. Measured
+/// (session 12, 1 thread): eta/a 0.885, 0.776, 0.664, 0.553, 0.462, 0.368 against 0.89, 0.78,
+/// 0.67, 0.56, 0.44, 0.33 at tau 0.80-3.08 (within 0.01 a, 0.6 mm, to tau 2.15, then 0.022 a
+/// and 0.038 a: the column drains more slowly than the experiment's late on); a/54 the same to
+/// 0.004 a. The collapse that drives the surge is the experiment's, while the front leads this
+/// same table's surge by 10-17 % (`issue_5_dambreak_front_martin_moyce`): what the front
+/// lacks is at its tip (the release, resistance there), not in the column. The height table
+/// also settles the surge table's provenance question (REFERENCES.md 1.2: both come from the
+/// same jax-sph file): a tall column's height would not fit the square one's.
+#[test]
+fn issue_5_dambreak_square_column_height() {
+    let a = 0.05715f64;
+    // a/36 (1,296 particles) to tau 3.2: about 20 s of one core
+    let mut c = case(
+        "dambreak",
+        &[("dp_m", &format!("{}", a / 36.0)), ("threads", "1")],
+    );
+    let rows = dambreak_rows(&mut c);
+    let (worst, used) = column_height_error_m(&rows, &MARTIN_MOYCE_SQUARE_HEIGHT, 1.0, a);
+    eprintln!(
+        "square column: worst height error {:.2} mm over {used} points",
+        1e3 * worst
+    );
+    assert_eq!(used, 6, "tabulated times within the run");
+    assert!(worst < HALF_HEIGHT_MARK_M, "worst {worst} m");
 }
 
 /// Martin and Moyce's Z at T by linear interpolation of their table.
 fn mm_z(t: f64) -> Option<f64> {
-    MARTIN_MOYCE_SQUARE
-        .windows(2)
-        .find(|w| w[0].0 <= t && t <= w[1].0)
-        .map(|w| w[0].1 + (w[1].1 - w[0].1) * (t - w[0].0) / (w[1].0 - w[0].0))
+    interp(&MARTIN_MOYCE_SQUARE, t)
 }
 
 /// Martin and Moyce (1952) square column (n^2 = 1, a = 2.25 in = 57.15 mm). Reference table:
@@ -307,6 +371,11 @@ fn mm_z(t: f64) -> Option<f64> {
 ///   keeps dZ/dT 1.83 while the table's later points (REFERENCES.md 1.2, low confidence)
 ///   slow from 1.7 to 1.2. A 0.5 a high column (`height_ratio = 0.5`) is slower than the table
 ///   (dZ/dT 1.19): the table lies between the solver's half-height and square columns.
+///
+/// - the column (session 12, `issue_5_dambreak_square_column_height`): the residual height at
+///   the back wall, from the same jax-sph file, is the experiment's to 0.6 mm through the
+///   collapse (tau <= 2.15) and to 2.2 mm at tau 3.08: the water leaves the column as it did
+///   in the experiment, and the lead is the tip's.
 ///
 /// What is left is the release (the table starts at Z 1.11 at T 0.43; the gate's lift is not
 /// modelled), surface tension at the tip, and this table's provenance (REFERENCES.md 1.2: its
@@ -355,6 +424,29 @@ const MARTIN_MOYCE_TALL: [(f64, f64); 15] = [
     (3.33, 4.11),
 ];
 
+/// Martin and Moyce (1952), the tall column (n^2 = 2): residual height at the back wall
+/// H = eta/(2a) against tau = t sqrt(g/a), from Ocellaris `scripts/plot_dam_break.py`
+/// ("Table 2 and 6"), REFERENCES.md 1.4; quarter-inch marks over 4.5 in (steps of 0.056).
+const MARTIN_MOYCE_TALL_HEIGHT: [(f64, f64); 17] = [
+    (0.56, 0.94),
+    (0.77, 0.89),
+    (0.93, 0.83),
+    (1.08, 0.78),
+    (1.28, 0.72),
+    (1.46, 0.67),
+    (1.66, 0.61),
+    (1.84, 0.56),
+    (2.00, 0.50),
+    (2.21, 0.44),
+    (2.45, 0.39),
+    (2.70, 0.33),
+    (3.06, 0.28),
+    (3.44, 0.22),
+    (4.20, 0.17),
+    (5.25, 0.11),
+    (7.40, 0.06),
+];
+
 /// The same data, digitised independently from Martin and Moyce's Fig. 3 in pypr/pysph
 /// `pysph/examples/db_exp_data.py` (a = 2.25 in), REFERENCES.md 1.4.
 const MARTIN_MOYCE_TALL_PYSPH: [(f64, f64); 5] = [
@@ -396,7 +488,7 @@ fn front_delays(rows: &[(f64, f64)], table: &[(f64, f64)], z_lo: f64, z_hi: f64)
 /// Checks: (1) the delay is a release delay: positive and under 0.35 (twice Lethe's); (2) it
 /// is constant: every sample within 0.06 of the mean (0.06 in T is 5 % of the front's travel
 /// time from Z 1.3 to 4), i.e. the front, shifted by the one delay, is on the table to 0.06 in
-/// T; (3) the second reproduction gives the same delay to 0.05.
+/// T; (3) the second reproduction gives the same delay to 0.05; (4) the residual height.
 #[test]
 fn issue_5_dambreak_tall_column_front_speed() {
     let a = 0.05715f64;
@@ -412,10 +504,8 @@ fn issue_5_dambreak_tall_column_front_speed() {
             ("t_end_s", &format!("{t_end}")),
         ],
     );
-    let rows: Vec<(f64, f64)> = dambreak_front(&mut c)
-        .into_iter()
-        .map(|(t, z)| (n * t, z))
-        .collect();
+    let all = dambreak_rows(&mut c);
+    let rows: Vec<(f64, f64)> = all.iter().map(|r| (n * r[0], r[1])).collect();
     let delays = front_delays(&rows, &MARTIN_MOYCE_TALL, 1.5, 4.0);
     assert!(delays.len() > 20, "{} samples", delays.len());
     let mean = delays.iter().sum::<f64>() / delays.len() as f64;
@@ -436,6 +526,18 @@ fn issue_5_dambreak_tall_column_front_speed() {
         "delay not constant: {lo}..{hi} around {mean}"
     );
     assert!((mean_py - mean).abs() < 0.05, "{mean_py} vs {mean}");
+    // (4) the residual column at the wall is the experiment's to half a quarter-inch mark at
+    // every tabulated time to tau 2.40 (Table 6's heights, REFERENCES.md 1.4). Measured
+    // (session 12, a/36): eta/2a within 0.008 of the table to tau 1.84, then 0.017 and 0.022
+    // at tau 2.00 and 2.21 (2.5 mm; run on to tau 3.44 the gap grows to 0.049, 5.6 mm: the
+    // column drains more slowly than the experiment's late on, as the square one does).
+    let (worst, used) = column_height_error_m(&all, &MARTIN_MOYCE_TALL_HEIGHT, 2.0, a);
+    eprintln!(
+        "tall column: worst height error {:.2} mm over {used} points",
+        1e3 * worst
+    );
+    assert_eq!(used, 10, "tabulated times within the run");
+    assert!(worst < HALF_HEIGHT_MARK_M, "worst {worst} m");
 }
 
 #[test]
@@ -752,7 +854,7 @@ fn issue_5_vtk_frame_format() {
     assert!(
         std::fs::read_to_string(dir.join("front.csv"))
             .unwrap()
-            .starts_with("t_s,front_m\n")
+            .starts_with("t_s,front_m,column_height_m\n")
     );
 }
 

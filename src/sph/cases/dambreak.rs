@@ -35,6 +35,24 @@ pub const MARTIN_MOYCE_SQUARE: [(f64, f64); 20] = [
     (3.32, 5.00),
 ];
 
+/// Martin and Moyce (1952), square column (n^2 = 1): residual column height at the back
+/// wall H = eta/a against tau = t sqrt(g/a), as reproduced in jax-sph
+/// `validation/ref/dambreak_data.py` (`time_height`, `y_height`) and digitised independently
+/// from Xie (2021), Fig. 7 (REFERENCES.md 1.3, which gives 6.29 and 6.30 for the last time).
+/// H steps by 0.111 = 1/4 in over 2.25 in: the surface was timed as it passed quarter-inch
+/// marks.
+pub const MARTIN_MOYCE_SQUARE_HEIGHT: [(f64, f64); 9] = [
+    (0.00, 1.00),
+    (0.80, 0.89),
+    (1.29, 0.78),
+    (1.74, 0.67),
+    (2.15, 0.56),
+    (2.57, 0.44),
+    (3.08, 0.33),
+    (4.27, 0.22),
+    (6.29, 0.11),
+];
+
 pub(super) fn defaults(p: &mut SphParams) {
     let a = 0.05715;
     // the study's 2916 = 54^2 particles
@@ -112,4 +130,19 @@ pub fn front_m(w: &SphWorld, a: f64) -> f64 {
         }
     }
     front
+}
+
+/// The residual column height at the back wall, m: the top `z + dp/2` of the highest fluid
+/// particle whose centre is within `2 dp` of the wall's face (x = 0; the first two particle
+/// columns), Martin and Moyce's `eta` at the wall (REFERENCES.md 1.3). 0 when there is none.
+pub fn column_height_m(w: &SphWorld) -> f64 {
+    let dp = w.params.dp_m;
+    let f = &w.fluid;
+    let mut top = 0.0f64;
+    for i in 0..f.len() {
+        if f.x[i] < 2.0 * dp {
+            top = top.max(f.z[i] + 0.5 * dp);
+        }
+    }
+    top
 }

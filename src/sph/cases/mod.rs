@@ -20,7 +20,10 @@ pub mod plane_beach;
 pub mod synolakis;
 pub mod wavemaker;
 
-pub use dambreak::{MARTIN_MOYCE_SQUARE, front_m as dambreak_front_m};
+pub use dambreak::{
+    MARTIN_MOYCE_SQUARE, MARTIN_MOYCE_SQUARE_HEIGHT, column_height_m as dambreak_column_height_m,
+    front_m as dambreak_front_m,
+};
 pub use hydrostatic::pressure_error as hydrostatic_pressure_error;
 pub use profile_case::{ProfileLine, ProfileProbe, ProfileSetup};
 pub use seiche::{
@@ -75,7 +78,8 @@ pub enum Probe {
         /// Mean z^2 at t = 0, m^2.
         z2_0: f64,
     },
-    /// Dam break: surge front from the back wall.
+    /// Dam break: surge front from the back wall and residual column height at it
+    /// (`front.csv`: `t_s,front_m,column_height_m`).
     DamBreak {
         /// Column side a, m.
         a_m: f64,
@@ -98,7 +102,7 @@ impl CaseProbe for Probe {
         match self {
             Probe::Hydrostatic { .. } => None,
             Probe::EllipticDrop { .. } => Some(("axes.csv", "t_s,semi_major_m")),
-            Probe::DamBreak { .. } => Some(("front.csv", "t_s,front_m")),
+            Probe::DamBreak { .. } => Some(("front.csv", "t_s,front_m,column_height_m")),
             Probe::Seiche { .. } => Some(("seiche.csv", "t_s,centre_offset_m")),
         }
     }
@@ -112,7 +116,11 @@ impl CaseProbe for Probe {
                 let z2 = f.z.iter().map(|z| z * z).sum::<f64>() / n;
                 Some(vec![w.t_s, (z2 / z2_0).sqrt()])
             }
-            Probe::DamBreak { a_m } => Some(vec![w.t_s, dambreak::front_m(w, a_m)]),
+            Probe::DamBreak { a_m } => Some(vec![
+                w.t_s,
+                dambreak::front_m(w, a_m),
+                dambreak::column_height_m(w),
+            ]),
             Probe::Seiche { length_m, .. } => {
                 let xc = f.x.iter().sum::<f64>() / n;
                 Some(vec![w.t_s, xc - 0.5 * length_m])
@@ -141,6 +149,7 @@ impl CaseProbe for Probe {
             Probe::DamBreak { .. } => {
                 if let Some(r) = rows.last() {
                     m.insert("front_m".into(), r[1].into());
+                    m.insert("column_height_m".into(), r[2].into());
                 }
             }
             Probe::Seiche { length_m, depth_m } => {
