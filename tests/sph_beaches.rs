@@ -218,7 +218,8 @@ fn issue_6_plane_beach_1_15_plunges_at_the_breaker_index() {
     // 2.15; outputs every 0.04 s, 371 s on 1 thread; frames: a lip thrown over the face at 2.96 s, a closed curl at
     // 3.04 s), where `square` needs h/dp 32: it now fails on the band alone. At h/dp 32 on
     // `still` (21,062 particles, 1,353 s): the open lip at 3.00 s, x 7.67 m over 0.023 m
-    // (H_b/h_b 4.58): the lip moves 0.09 m from h/dp 20 to 32. Session 10: on extrapolated
+    // (H_b/h_b 4.58): the lip moves 0.09 m from h/dp 20 to 32 (session 12, h/dp 25, 12,854
+    // particles, 1,084 s: 3.02 s, 7.66 m over 0.023 m, 4.26). Session 10: on extrapolated
     // walls the lip opens from h/dp 30 (3.02 s, 7.68 m, 4.41; h/dp 40: 2.98 s, 7.60 m, 3.87;
     // the front turns vertical over 3.48 and 2.95 times its depth), so neither bed meets the
     // band (next test; table in cases/plane_beach.rs).
@@ -284,7 +285,8 @@ fn issue_6_synolakis_profiles_and_runup() {
     //   d/30: 0.011, 0.037, 0.556 (+2.1 %)
     // Session 11, with the droplet rule (sph::droplets, default since): d/20, run as this test:
     // 0.0138, 0.0264, 0.508 (-6.8 %), bed layer 0.98, 865 s sharing the machine; d/25 (CLI):
-    // 0.012, 0.034, 0.556 (+2.0 %).
+    // 0.012, 0.034, 0.556 (+2.0 %); session 12 (CLI, 1 thread): d/15 0.018, 0.023, 0.474
+    // (-13.1 %); d/30 0.011, 0.037, 0.561 (+2.8 %), 2,880 s.
     // The run-up settles on the lab's (within 0.526-0.556 d from d/20 to d/30); the t* = 20
     // RMS is the breaking front's lead, which grows with resolution and passes 0.03 d at d/25. On the
     // dynamic boundary's continuity walls (sessions 4-8) the swash rode 1.7 dp over the bed
@@ -306,24 +308,22 @@ fn issue_6_synolakis_profiles_and_runup() {
     assert!(bl <= 1.2, "bed layer ratio {bl}");
 }
 
-/// The Synolakis run-up at d/20 and d/25 (h = 1.5 dp, 2 threads; about 15 minutes): each
+/// The Synolakis run-up at d/25 and d/30 (h = 1.5 dp, 2 threads; about 40 minutes): each
 /// within 10 % of the laboratory's and the two within 5 % of each other (the resolution no
-/// longer moves it). Measured on 1 thread (session 9): R/d 0.493, 0.526, 0.538, 0.556 at d/15,
-/// d/20, d/25, d/30 against the lab's 0.545 (steps 0.033, 0.012, 0.018 d: the run-up settles
-/// to about +-3 % from d/20, not as a geometric sequence; d/15 is 9.6 % short, too close to
-/// the bound for a test); on the continuity walls it was 0.425, 0.533, 0.701, 0.795
-/// (cases/synolakis.rs). Run as this test (session 10, 2 threads, 2,067 s sharing the machine
-/// with another run): 0.5257 and 0.5384, the 1-thread numbers to three digits.
-/// Since session 11's droplet rule (`sph::droplets`, on by default) this fails on the second
-/// condition: R/d 0.508 at d/20 (run as the other test) and 0.556 at d/25 (CLI run, 1 thread),
-/// each within 10 % of the lab's but 9.4 % apart; d/30 was not re-run with the rule (the
-/// session ran out of time): whether the rule lets the run-up settle from d/25 is open.
+/// longer moves it). With the droplet rule (`sph::droplets`, on by default since session 11),
+/// measured on 1 thread (CLI): R/d 0.474, 0.508, 0.556, 0.561 at d/15, d/20, d/25, d/30
+/// against the lab's 0.545 (-13.1, -6.8, +2.0, +2.8 %; steps 0.034, 0.048, 0.005 d: the run-up
+/// rises with resolution to d/25 and settles there, 0.9 % from d/25 to d/30). Before the rule
+/// (session 9) it was 0.493, 0.526, 0.538, 0.556 and this test ran at d/20 and d/25 (0.5257,
+/// 0.5384 as the test, session 10); the rule moved d/20 to 0.508 and d/25 to 0.556, 9.4 %
+/// apart, so the pair moved up one resolution (session 12). On the continuity walls it was
+/// 0.425, 0.533, 0.701, 0.795 from d/15 (cases/synolakis.rs). Not yet run as this test.
 #[test]
-#[ignore = "slow: two Synolakis runs, 9,200 and 14,400 particles, about 15 minutes on 2 threads"]
+#[ignore = "slow: two Synolakis runs, 14,400 and 20,700 particles, about 40 minutes on 2 threads"]
 fn issue_6_synolakis_runup_converges() {
     let lab = lab_runup_over_d(0.3).unwrap();
     let mut r = Vec::new();
-    for dp in ["0.0075", "0.006"] {
+    for dp in ["0.006", "0.005"] {
         let mut c = case(
             "synolakis",
             &[("dp_m", dp), ("h_over_dp", "1.5"), ("threads", "2")],

@@ -35,13 +35,17 @@
 //! | walls | h/dp | particles | open lip: t, x, h_b, H_b/h_b | front vertical: t, x, H_b/h_b | CPU |
 //! |---|---|---|---|---|---|
 //! | continuity | 20 | | 2.96 s, 7.58 m, 0.029 m, 3.58 | | 371 s |
+//! | continuity | 25 | 12,854 | 3.02 s, 7.66 m, 0.023 m, 4.26 | (max slope 2.89 at 3.00 s) | 1,084 s |
 //! | continuity | 32 | 21,062 | 3.00 s, 7.67 m, 0.023 m, 4.58 | | 1,353 s |
 //! | extrapolated | 20 | | none (spilling: 45 degrees at 2.62 s, 7.00 m, 1.47) | | |
 //! | extrapolated | 30 | 18,511 | 3.02 s, 7.68 m, 0.023 m, 4.41 | 2.92 s, 7.52 m, 3.48 | 2,031 s |
 //! | extrapolated | 40 | 32,910 | 2.98 s, 7.60 m, 0.028 m, 3.87 | 2.86 s, 7.42 m, 2.95 | stopped at 4.4 s, after the break |
 //!
 //! The lip opens within 7.58-7.68 m (0.023-0.029 m of still water) on either bed at every
-//! resolution that opens it; the extrapolated bed moves it 0.08 m offshore from h/dp 30 to 40,
+//! resolution that opens it. On the default continuity walls (h/dp 25: session 12, outputs every
+//! 0.02 s, 1 thread) it moves 0.08 m shoreward from h/dp 20 to 25 and 0.01 m from 25 to 32
+//! (7.58, 7.66, 7.67 m; depth 0.029, 0.023, 0.023 m; H_b 0.104, 0.099, 0.105 m): converged to
+//! about 0.01 m, a spacing; the extrapolated bed moves it 0.08 m offshore from h/dp 30 to 40,
 //! so it is converged to about 0.1 m (8 spacings at h/dp 30; 1.4 % of the crest's 5.7 m of
 //! travel) and 0.005 m of break depth, which is what H_b/h_b's spread reflects. The front turns
 //! vertical over 2.95-3.5 times its depth, the solitary-wave index on 1:15 (SPM 1984 via CEM:
