@@ -275,9 +275,17 @@ fn interp(rows: &[(f64, f64)], x: f64) -> Option<f64> {
 /// within half a mark of the table at every tabulated time reads the marks the experiment read.
 const HALF_HEIGHT_MARK_M: f64 = 0.5 * 0.25 * 0.0254;
 
-/// The largest |simulated - tabulated| residual column height at the wall, m, over the table's
-/// times within the run, for a table `(tau, eta / (n^2 a))`; also prints each point.
-fn column_height_error_m(rows: &[[f64; 3]], table: &[(f64, f64)], n2: f64, a: f64) -> (f64, usize) {
+/// Asserts that the simulated residual column height at the wall is within
+/// [`HALF_HEIGHT_MARK_M`] of a table `(tau, eta / (n^2 a))` at each of its `points` times within
+/// the run (printing each point and the worst).
+fn assert_column_height(
+    label: &str,
+    rows: &[[f64; 3]],
+    table: &[(f64, f64)],
+    n2: f64,
+    a: f64,
+    points: usize,
+) {
     let sim: Vec<(f64, f64)> = rows.iter().map(|r| (r[0], r[2] * a)).collect();
     let (mut worst, mut used) = (0.0f64, 0usize);
     for &(tau, h) in table.iter().filter(|p| p.0 > 0.0) {
@@ -292,7 +300,15 @@ fn column_height_error_m(rows: &[[f64; 3]], table: &[(f64, f64)], n2: f64, a: f6
             used += 1;
         }
     }
-    (worst, used)
+    eprintln!(
+        "{label} column: worst height error {:.2} mm over {used} points",
+        1e3 * worst
+    );
+    assert_eq!(used, points, "tabulated times within the run");
+    assert!(
+        worst < HALF_HEIGHT_MARK_M,
+        "{label} column: worst {worst} m"
+    );
 }
 
 /// Martin and Moyce's square column, residual height at the back wall (REFERENCES.md 1.3,
@@ -315,13 +331,7 @@ fn issue_5_dambreak_square_column_height() {
         &[("dp_m", &format!("{}", a / 36.0)), ("threads", "1")],
     );
     let rows = dambreak_rows(&mut c);
-    let (worst, used) = column_height_error_m(&rows, &MARTIN_MOYCE_SQUARE_HEIGHT, 1.0, a);
-    eprintln!(
-        "square column: worst height error {:.2} mm over {used} points",
-        1e3 * worst
-    );
-    assert_eq!(used, 6, "tabulated times within the run");
-    assert!(worst < HALF_HEIGHT_MARK_M, "worst {worst} m");
+    assert_column_height("square", &rows, &MARTIN_MOYCE_SQUARE_HEIGHT, 1.0, a, 6);
 }
 
 /// Martin and Moyce's Z at T by linear interpolation of their table.
@@ -531,13 +541,7 @@ fn issue_5_dambreak_tall_column_front_speed() {
     // (session 12, a/36): eta/2a within 0.008 of the table to tau 1.84, then 0.017 and 0.022
     // at tau 2.00 and 2.21 (2.5 mm; run on to tau 3.44 the gap grows to 0.049, 5.6 mm: the
     // column drains more slowly than the experiment's late on, as the square one does).
-    let (worst, used) = column_height_error_m(&all, &MARTIN_MOYCE_TALL_HEIGHT, 2.0, a);
-    eprintln!(
-        "tall column: worst height error {:.2} mm over {used} points",
-        1e3 * worst
-    );
-    assert_eq!(used, 10, "tabulated times within the run");
-    assert!(worst < HALF_HEIGHT_MARK_M, "worst {worst} m");
+    assert_column_height("tall", &all, &MARTIN_MOYCE_TALL_HEIGHT, 2.0, a, 10);
 }
 
 #[test]
