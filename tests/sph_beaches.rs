@@ -286,7 +286,8 @@ fn issue_6_synolakis_profiles_and_runup() {
     // Session 11, with the droplet rule (sph::droplets, default since): d/20, run as this test:
     // 0.0138, 0.0264, 0.508 (-6.8 %), bed layer 0.98, 865 s sharing the machine; d/25 (CLI):
     // 0.012, 0.034, 0.556 (+2.0 %); session 12 (CLI, 1 thread): d/15 0.018, 0.023, 0.474
-    // (-13.1 %); d/30 0.011, 0.037, 0.561 (+2.8 %), 2,880 s.
+    // (-13.1 %); d/30 0.011, 0.037, 0.561 (+2.8 %), 2,880 s; d/35 (dp 0.0043, 2 threads)
+    // 0.010, 0.041, 0.575 (+5.4 %).
     // The run-up settles on the lab's (within 0.526-0.556 d from d/20 to d/30); the t* = 20
     // RMS is the breaking front's lead, which grows with resolution and passes 0.03 d at d/25. On the
     // dynamic boundary's continuity walls (sessions 4-8) the swash rode 1.7 dp over the bed
@@ -313,7 +314,8 @@ fn issue_6_synolakis_profiles_and_runup() {
 /// longer moves it). With the droplet rule (`sph::droplets`, on by default since session 11),
 /// measured on 1 thread (CLI): R/d 0.474, 0.508, 0.556, 0.561 at d/15, d/20, d/25, d/30
 /// against the lab's 0.545 (-13.1, -6.8, +2.0, +2.8 %; steps 0.034, 0.048, 0.005 d: the run-up
-/// rises with resolution to d/25 and settles there, 0.9 % from d/25 to d/30). Before the rule
+/// rises with resolution to d/25 and nearly settles there, 0.9 % from d/25 to d/30; d/35, dp
+/// 0.0043 m on 2 threads: 0.575, +5.4 %, 2.4 % above d/30). Before the rule
 /// (session 9) it was 0.493, 0.526, 0.538, 0.556 and this test ran at d/20 and d/25 (0.5257,
 /// 0.5384 as the test, session 10); the rule moved d/20 to 0.508 and d/25 to 0.556, 9.4 %
 /// apart, so the pair moved up one resolution (session 12). On the continuity walls it was

@@ -69,6 +69,7 @@
 //! | 20, droplet rule | 9,196 | extrapolated, 0.003 | 0.014 | 0.026 | 0.508 (-6.8 %) | 865 s wall, sharing |
 //! | 25, droplet rule | 14,369 | extrapolated, 0.003 | 0.012 | 0.034 | 0.556 (+2.0 %) | 1,373 s |
 //! | 30, droplet rule | 20,693 | extrapolated, 0.003 | 0.011 | 0.037 | 0.561 (+2.8 %) | 2,880 s |
+//! | 35 (dp 4.3 mm), droplet rule | 27,980 | extrapolated, 0.003 | 0.010 | 0.041 | 0.575 (+5.4 %) | 4,654 s (2 threads) |
 //! | 10 | 2,297 | continuity, 0 (h = 2 dp) | 0.019 | 0.041 | 0.182 | 67 s |
 //! | 15 | 5,171 | continuity, 0 | 0.017 | 0.026 | 0.425 | 180-230 s |
 //! | 20 | 9,196 | continuity, 0 | 0.013 | 0.030 | 0.533 (-2.3 %) | 507 s |
@@ -82,20 +83,21 @@
 //! against the bed, now sit on it at zero pressure. Session 12, d/15 and d/30 with the rule:
 //! -3.9 % and +0.9 % against the rows without it (1,786 and 3,906 droplet resets; minimum
 //! density 986.8 kg/m3 at d/30), so the run-up rises with resolution to d/25 (steps 0.034 and
-//! 0.048 d) and then settles: d/25 and d/30 agree to 0.9 % (0.005 d), within +2.0 to +2.8 % of
-//! the lab's; the d/30 maximum comes at t* 45 against 40 at d/15, as the finer film climbs
-//! for longer.)
+//! 0.048 d) and then nearly settles: d/25 and d/30 agree to 0.9 % (0.005 d), d/35 is 2.4 %
+//! (0.014 d) above d/30, within +2.0 to +5.4 % of the lab's from d/25 to d/35; the maximum
+//! comes at t* 43-45 at d/30-d/35 against 40 at d/15, as the finer film climbs for longer.)
 //! (Continuity rows to d/25: session 4, re-run at d/20 and d/25 in session 9 to the same
 //! numbers. Session 4 also measured h = 2 dp and the bed viscosity `visco_bound_factor = 1`
 //! on continuity walls: d/25 0.688, a clump of five particles sliding 0.2 d above the film
 //! behind it.) On the extrapolated walls with friction, before the droplet rule, the run-up
 //! stayed within 0.526-0.556 d (-3.6 to +2.1 % of the lab's) from d/20 to d/30, though not as
 //! a geometric sequence (steps 0.033, 0.012, 0.018 d from d/15; the maximum is read every
-//! 0.5 t* and moves with the particles' noise); with it (the default), 0.556 and 0.561 d at
-//! d/25 and d/30. The t* = 20 profile is the breaking front; its RMS comes mostly
+//! 0.5 t* and moves with the particles' noise); with it (the default), 0.556, 0.561 and
+//! 0.575 d at d/25, d/30 and d/35. The t* = 20 profile is the breaking front; its RMS comes mostly
 //! from a lead of the simulated front: at d/20-d/25 the lab's front is at x/d ~3.1 (eta
 //! 0.11 d) where the simulation stands 0.32-0.34 d, one point worth 0.027 d of the RMS by
-//! itself; the lead grows with resolution and the RMS passes 0.03 d at d/25 (0.037 d at d/30) (session 4: with the
+//! itself; the lead grows with resolution and the RMS passes 0.03 d at d/25 (0.037 d at d/30,
+//! 0.041 d at d/35 with the droplet rule) (session 4: with the
 //! simulated profile moved back by the lead the RMS is 0.017-0.020 d, and more than 0.8 d away
 //! from the front 0.012-0.015 d; the t* = 15 profile needs no shift).
 //! The 1D shallow-water solver cannot tell a bore-speed error from an early break here (session
