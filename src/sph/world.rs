@@ -4,6 +4,7 @@
 use rayon::prelude::*;
 
 use super::boundary::BoundaryMotion;
+use super::equations::pairs::{PairCore, PairExtra, all_pairs};
 use super::equations::rates::{boundary_drho, fluid_rate, wall_power, wall_pressure_extrapolated};
 use super::equations::sps::sps_tau;
 use super::equations::{Constants, FluidRate, Tait};
@@ -83,6 +84,8 @@ pub struct SphWorld {
     pub(crate) bstarts: Vec<u32>,
     sorter: CellSorter,
     pub(crate) rates: Vec<FluidRate>,
+    pair_core: Vec<PairCore>,
+    pair_extra: Vec<PairExtra>,
     brates: Vec<f64>,
     tau: Vec<[f64; 3]>,
     bound_sorted: bool,
@@ -215,6 +218,8 @@ impl SphWorld {
             bstarts: Vec::new(),
             sorter: CellSorter::default(),
             rates: vec![FluidRate::default(); nf],
+            pair_core: Vec::new(),
+            pair_extra: Vec::new(),
             brates: vec![0.0; nb],
             tau: Vec::new(),
             bound_sorted: false,
@@ -346,6 +351,8 @@ impl SphWorld {
             fstarts,
             bstarts,
             rates,
+            pair_core,
+            pair_extra,
             brates,
             tau,
             pool,
@@ -361,9 +368,20 @@ impl SphWorld {
         } else {
             tau.clear();
         }
-        let tau_s = &tau[..];
+        all_pairs(
+            pool.as_ref(),
+            k,
+            c,
+            grid,
+            f,
+            fs,
+            &tau[..],
+            pair_core,
+            pair_extra,
+        );
+        let (pc, pe) = (&pair_core[..], &pair_extra[..]);
         par_fill(pool.as_ref(), rates, |i| {
-            fluid_rate(i, k, c, grid, f, fs, b, bs, tau_s)
+            fluid_rate(i, k, c, grid, f, &pc[i], pe.get(i), b, bs)
         });
         let dynamic = c.boundary == BoundaryKind::Dynamic;
         if dynamic && !b.is_empty() {

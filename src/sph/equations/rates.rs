@@ -1,7 +1,6 @@
-//! The rate pass: for one particle, one sweep over its neighbours (gather form) gives the
-//! density rate and the acceleration together. No atomics: each particle sums its own
-//! neighbours in a fixed order (cell rows, then sorted index), so the numbers do not depend
-//! on the thread count.
+//! The rate pass: the fluid-fluid pairs are evaluated once each ([`super::pairs`], in cell
+//! strips whose order fixes the sums, so the numbers do not depend on the thread count), then
+//! each fluid particle gathers its boundary neighbours and its rates are finished here.
 //!
 //! Per fluid pair (a, b), with `F = (1/r) dW/dr` so that `grad_a W_ab = F r_ab`:
 //! - continuity (BRIEF eq. 8): `d rho_a/dt = sum_b m_b v_ab . r_ab F`;
@@ -33,6 +32,8 @@ use crate::sph::ParticleSet;
 use crate::sph::kernel::Kernel;
 use crate::sph::neighbours::CellGrid;
 use crate::sph::params::{BoundaryKind, DensityDiffusion};
+
+use super::pairs::{PairCore, PairExtra};
 
 /// Constants of the rate pass, derived once from [`crate::sph::SphParams`].
 #[derive(Debug, Clone, PartialEq)]
@@ -123,8 +124,9 @@ pub struct FluidRate {
     pub lone: bool,
 }
 
-/// The rates of fluid particle `i` (see the module doc). `tau` holds per-fluid-particle SPS
-/// stresses divided by rho^2 (`[xx, xz, zz]`) or is empty.
+/// The rates of fluid particle `i` (see the module doc): its fluid-fluid sums `core` and
+/// `extra` (from [`super::pairs::all_pairs`]; `extra` is `None` unless XSPH or shifting is on)
+/// plus its boundary neighbours, gathered here.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 pub fn fluid_rate<K: Kernel>(
@@ -133,10 +135,10 @@ pub fn fluid_rate<K: Kernel>(
     c: &Constants,
     grid: &CellGrid,
     f: &ParticleSet,
-    fstarts: &[u32],
+    core: &PairCore,
+    extra: Option<&PairExtra>,
     b: &ParticleSet,
     bstarts: &[u32],
-    tau: &[[f64; 3]],
 ) -> FluidRate {
     let xi = f.x[i];
     let zi = f.z[i];
@@ -147,125 +149,18 @@ pub fn fluid_rate<K: Kernel>(
     let h = c.h;
     let s2 = c.support2;
     let eta2 = c.eta2;
-    let alpha_c0 = c.alpha_c0;
-    let diff = c.diffusion != DensityDiffusion::None;
-    let fourtakas = c.diffusion == DensityDiffusion::Fourtakas;
-    // rho_a |g| / (B + P_a) (fourtakas_k = rho0 |g|)
-    let kf_a = c.fourtakas_k * (ri / c.eos.rho0) / (c.eos.b + f.p[i]);
-    let xsph = c.xsph_eps > 0.0;
     let laminar = c.nu > 0.0;
-    let sps = c.sps && !tau.is_empty();
-    let (mut ax, mut az, mut drho, mut dd) = (0.0, 0.0, 0.0, 0.0);
-    let (mut lv, mut lvb, mut sig) = (0.0, 0.0, 0.0f64);
-    let (mut xs_x, mut xs_z, mut pot) = (0.0, 0.0, 0.0);
-    let tau_i = if sps { tau[i] } else { [0.0; 3] };
+    let (mut ax, mut az, mut drho, dd) = (core.ax, core.az, core.drho, core.dd);
+    let (lv, mut lvb, mut sig) = (core.lv, 0.0, core.sig);
+    let ex = extra.copied().unwrap_or_default();
+    let (xs_x, xs_z, mut pot) = (ex.xs_x, ex.xs_z, 0.0);
     let shift = c.shift;
-    let (mut gc_x, mut gc_z, mut div_r) = (0.0, 0.0, 0.0);
-    let (mut gn_x, mut gn_z) = (0.0, 0.0);
-    let taylor = shift && c.shift_taylor;
-    let mut grad = [[0.0f64; 2]; 3];
+    let (mut gc_x, mut gc_z, mut div_r) = (ex.gc_x, ex.gc_z, ex.div_r);
+    let (mut gn_x, mut gn_z) = (ex.gn_x, ex.gn_z);
+    let grad = ex.grad;
     let fric = c.friction_k > 0.0;
     let (mut fb, mut fn_x, mut fn_z) = (0.0, 0.0, 0.0);
-    let mut lone = true;
-
-    // fluid neighbours
-    for (a, e, ox) in grid.block(f.cell[i], fstarts) {
-        let xs = &f.x[a..e];
-        let n = xs.len();
-        let zs = &f.z[a..a + n];
-        let us = &f.u[a..a + n];
-        let ws = &f.w[a..a + n];
-        let rs = &f.rho[a..a + n];
-        let ps = &f.pt[a..a + n];
-        for j in 0..n {
-            let dx = xi - ox - xs[j];
-            let dz = zi - zs[j];
-            let r2 = dx * dx + dz * dz;
-            if !(r2 < s2 && r2 > 0.0) {
-                continue;
-            }
-            lone = false;
-            let r = r2.sqrt();
-            let fac = k.grad_factor(r);
-            let du = ui - us[j];
-            let dw = wi - ws[j];
-            let vr = du * dx + dw * dz;
-            let inv = 1.0 / (r2 + eta2);
-            let rj = rs[j];
-            drho += vr * fac;
-            let mut pij = pti + ps[j];
-            if vr < 0.0 {
-                let pi = -alpha_c0 * h * vr * inv * 2.0 / (ri + rj);
-                pij += pi;
-                lv += pi * vr * fac;
-            }
-            let s = h * vr.abs() * inv;
-            if s > sig {
-                sig = s;
-            }
-            ax -= pij * fac * dx;
-            az -= pij * fac * dz;
-            if diff {
-                let mut d = rj - ri;
-                if fourtakas {
-                    // hydrostatic density difference of the compressible column at rest
-                    // (dP = rho g dz with the Tait rho(P)), about particle a: (B + P)^(6/7) is
-                    // linear in z there, so rho_b - rho_a = rho_a [(1 + X)^(1/6) - 1] with
-                    // X = (6/7) x, x = rho_a |g| z_ab / (B + P_a); to second order,
-                    // rho_a (x/7) (1 - 5x/14) (|x| < 7 |g| 2h / c0^2 ~ 1e-3, so the dropped x^3
-                    // term is ~1e-9 of it). About a rather than about rho0 (DualSPHysics, whose
-                    // form assumes dP = rho0 g dz): a tank at rest in SPH equilibrium (the
-                    // still-water lattice of cases/hydrostatic.rs) sees no diffusion at any depth.
-                    let x = kf_a * dz;
-                    d -= ri * (x / 7.0) * (1.0 - 5.0 * x / 14.0);
-                }
-                dd += d * (-fac * r2) * inv / rj;
-            }
-            if laminar {
-                let kf = 4.0 * c.nu * fac * r2 / ((ri + rj) * (r2 + eta2));
-                ax += kf * du;
-                az += kf * dw;
-                lv -= kf * (du * du + dw * dw);
-            }
-            if sps {
-                let tj = tau[a + j];
-                let txx = tau_i[0] + tj[0];
-                let txz = tau_i[1] + tj[1];
-                let tzz = tau_i[2] + tj[2];
-                let sx = (txx * dx + txz * dz) * fac;
-                let sz = (txz * dx + tzz * dz) * fac;
-                ax += sx;
-                az += sz;
-                // the pair's SPS power a_ab . v_ab, counted (halved) with the viscous loss
-                lv -= sx * du + sz * dw;
-            }
-            if xsph {
-                let wk = k.w(r);
-                let g = wk * 2.0 / (ri + rj);
-                xs_x -= du * g;
-                xs_z -= dw * g;
-            }
-            if shift {
-                let q = k.w(r) / c.w_dp;
-                let q2 = q * q;
-                let v = fac / rj;
-                let g = v * (1.0 + 0.2 * q2 * q2);
-                gc_x += g * dx;
-                gc_z += g * dz;
-                gn_x += v * dx;
-                gn_z += v * dz;
-                div_r -= v * r2;
-                if taylor {
-                    // (phi_b - phi_a) V_b grad_a W_ab, with du = u_a - u_b
-                    let d = [-du * v, -dw * v, (rj - ri) * v];
-                    for (gk, dk) in grad.iter_mut().zip(d) {
-                        gk[0] += dk * dx;
-                        gk[1] += dk * dz;
-                    }
-                }
-            }
-        }
-    }
+    let lone = core.neighbours == 0;
 
     // boundary neighbours
     if !b.is_empty() {

@@ -1,0 +1,606 @@
+//! The fluid-fluid half of the rate pass, each pair evaluated once: the kernel, the distance
+//! and every pair term are computed for `(a, b)` with `b > a` in the cell-sorted order and
+//! added to both particles with the sign each term has under the exchange of a and b (the
+//! pressure, viscous, SPS and XSPH terms are antisymmetric, continuity and the viscous loss
+//! symmetric, density diffusion and the shifting sums carry `1/rho_b` or `1/rho_a`). The
+//! equations are those of [`super::rates`] (BRIEF eq. 8, 10, 11, 13; REFERENCES.md 5.4, 5.5).
+//!
+//! Determinism: the sorted particles are cut into strips of [`STRIP_ROWS`] cell rows. A strip
+//! writes to its own particles and to the first row of the next strip (a pair's second
+//! particle is at most one cell row above the first), so all even strips can run at once, then
+//! all odd strips. Each particle then receives its sums in an order fixed by the strips and the
+//! sorted order alone, so the numbers are the same for any thread count.
+
+use super::Constants;
+use crate::sph::ParticleSet;
+use crate::sph::kernel::Kernel;
+use crate::sph::neighbours::CellGrid;
+use crate::sph::params::DensityDiffusion;
+
+/// Cell rows per strip (fixed, so that the summation order does not depend on the threads).
+pub const STRIP_ROWS: usize = 2;
+
+/// The sums of one fluid particle over its fluid neighbours that every run needs.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct PairCore {
+    /// `-sum_b (P_a/rho_a^2 + P_b/rho_b^2 + Pi_ab) F x_ab` plus the laminar and SPS terms,
+    /// per unit particle mass (times the mass later), m^4/(kg s^2).
+    pub ax: f64,
+    /// The same, z.
+    pub az: f64,
+    /// `sum_b v_ab . r_ab F` (continuity over the mass).
+    pub drho: f64,
+    /// The density-diffusion sum (over `2 delta h c0 m`).
+    pub dd: f64,
+    /// The viscous loss sum (each pair met from both sides, halved later).
+    pub lv: f64,
+    /// max_b h |v_ab . r_ab| / (r^2 + eta^2), m/s.
+    pub sig: f64,
+    /// Fluid neighbours within the support.
+    pub neighbours: u32,
+}
+
+/// The optional sums (XSPH, shifting, the shifting's Taylor gradients), over the mass.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct PairExtra {
+    /// XSPH `-sum_b v_ab W 2/(rho_a + rho_b)`, x.
+    pub xs_x: f64,
+    /// The same, z.
+    pub xs_z: f64,
+    /// Anti-paired concentration gradient, x.
+    pub gc_x: f64,
+    /// The same, z.
+    pub gc_z: f64,
+    /// Plain concentration gradient, x.
+    pub gn_x: f64,
+    /// The same, z.
+    pub gn_z: f64,
+    /// Divergence of position.
+    pub div_r: f64,
+    /// Gradients of `[u, w, rho]`, each `[d/dx, d/dz]`.
+    pub grad: [[f64; 2]; 3],
+}
+
+/// What one pair adds to one of its particles.
+#[derive(Debug, Clone, Copy, Default)]
+struct Side {
+    ax: f64,
+    az: f64,
+    drho: f64,
+    dd: f64,
+    lv: f64,
+    sig: f64,
+    ex: PairExtra,
+}
+
+/// The state of one particle that its pairs read.
+#[derive(Debug, Clone, Copy)]
+struct State {
+    u: f64,
+    w: f64,
+    rho: f64,
+    /// 1/rho, m^3/kg (precomputed: a pair then needs no division for the diffusion).
+    inv_rho: f64,
+    pt: f64,
+    /// Fourtakas `rho |g| / (B + P)`, 1/m.
+    kf: f64,
+    tau: [f64; 3],
+}
+
+/// Fourtakas' `rho |g| / (B + P)` of every fluid particle (1/m; empty unless Fourtakas).
+fn fourtakas_factors(c: &Constants, f: &ParticleSet) -> Vec<f64> {
+    if c.diffusion != DensityDiffusion::Fourtakas {
+        return Vec::new();
+    }
+    (0..f.len())
+        .map(|i| c.fourtakas_k * (f.rho[i] / c.eos.rho0) / (c.eos.b + f.p[i]))
+        .collect()
+}
+
+#[inline(always)]
+fn state(f: &ParticleSet, inv_rho: &[f64], kf: &[f64], tau: &[[f64; 3]], i: usize) -> State {
+    State {
+        u: f.u[i],
+        w: f.w[i],
+        rho: f.rho[i],
+        inv_rho: inv_rho[i],
+        pt: f.pt[i],
+        kf: if kf.is_empty() { 0.0 } else { kf[i] },
+        tau: if tau.is_empty() { [0.0; 3] } else { tau[i] },
+    }
+}
+
+/// The terms of pair (a, b) at separation `r_ab = (dx, dz)`, `r2 = |r_ab|^2` within the
+/// support, for a and for b (see [`super::rates`] for each term).
+#[inline(always)]
+fn pair<K: Kernel>(
+    k: &K,
+    c: &Constants,
+    a: &State,
+    b: &State,
+    dx: f64,
+    dz: f64,
+    r2: f64,
+) -> (Side, Side) {
+    let mut sa = Side::default();
+    let mut sb = Side::default();
+    let h = c.h;
+    let r = r2.sqrt();
+    let fac = k.grad_factor(r);
+    let du = a.u - b.u;
+    let dw = a.w - b.w;
+    let vr = du * dx + dw * dz;
+    let inv = 1.0 / (r2 + c.eta2);
+    let (ra, rb) = (a.rho, b.rho);
+    let cont = vr * fac;
+    sa.drho = cont;
+    sb.drho = cont;
+    let mut pij = a.pt + b.pt;
+    if vr < 0.0 {
+        let pi = -c.alpha_c0 * h * vr * inv * 2.0 / (ra + rb);
+        pij += pi;
+        sa.lv = pi * cont;
+    }
+    let s = h * vr.abs() * inv;
+    sa.sig = s;
+    sb.sig = s;
+    let (fx, fz) = (pij * fac * dx, pij * fac * dz);
+    sa.ax = -fx;
+    sa.az = -fz;
+    sb.ax = fx;
+    sb.az = fz;
+    if c.diffusion != DensityDiffusion::None {
+        let (mut da, mut db) = (rb - ra, ra - rb);
+        if c.diffusion == DensityDiffusion::Fourtakas {
+            // hydrostatic density difference of the compressible column at rest
+            // (dP = rho g dz with the Tait rho(P)), about the particle it is added to: (B +
+            // P)^(6/7) is linear in z there, so rho_b - rho_a = rho_a [(1 + X)^(1/6) - 1] with
+            // X = (6/7) x, x = rho_a |g| z_ab / (B + P_a); to second order,
+            // rho_a (x/7) (1 - 5x/14) (|x| < 7 |g| 2h / c0^2 ~ 1e-3, so the dropped x^3 term
+            // is ~1e-9 of it). About a rather than about rho0 (DualSPHysics, whose form
+            // assumes dP = rho0 g dz): a tank at rest in SPH equilibrium (the still-water
+            // lattice of cases/hydrostatic.rs) sees no diffusion at any depth.
+            let xa = a.kf * dz;
+            da -= ra * (xa / 7.0) * (1.0 - 5.0 * xa / 14.0);
+            let xb = -b.kf * dz;
+            db -= rb * (xb / 7.0) * (1.0 - 5.0 * xb / 14.0);
+        }
+        let g = -fac * r2 * inv;
+        sa.dd = da * g * b.inv_rho;
+        sb.dd = db * g * a.inv_rho;
+    }
+    if c.nu > 0.0 {
+        let kf = 4.0 * c.nu * fac * r2 / ((ra + rb) * (r2 + c.eta2));
+        sa.ax += kf * du;
+        sa.az += kf * dw;
+        sb.ax -= kf * du;
+        sb.az -= kf * dw;
+        sa.lv -= kf * (du * du + dw * dw);
+    }
+    if c.sps {
+        let txx = a.tau[0] + b.tau[0];
+        let txz = a.tau[1] + b.tau[1];
+        let tzz = a.tau[2] + b.tau[2];
+        let sx = (txx * dx + txz * dz) * fac;
+        let sz = (txz * dx + tzz * dz) * fac;
+        sa.ax += sx;
+        sa.az += sz;
+        sb.ax -= sx;
+        sb.az -= sz;
+        sa.lv -= sx * du + sz * dw;
+    }
+    // the loss a_ab . v_ab is the same seen from either particle
+    sb.lv = sa.lv;
+    if c.xsph_eps > 0.0 {
+        let g = k.w(r) * 2.0 / (ra + rb);
+        sa.ex.xs_x = -du * g;
+        sa.ex.xs_z = -dw * g;
+        sb.ex.xs_x = du * g;
+        sb.ex.xs_z = dw * g;
+    }
+    if c.shift {
+        let q = k.w(r) / c.w_dp;
+        let q2 = q * q;
+        let anti = 1.0 + 0.2 * q2 * q2;
+        for (sd, v, sgn) in [
+            (&mut sa, fac * b.inv_rho, 1.0),
+            (&mut sb, fac * a.inv_rho, -1.0),
+        ] {
+            let (ex, ez) = (sgn * dx, sgn * dz);
+            let g = v * anti;
+            sd.ex.gc_x = g * ex;
+            sd.ex.gc_z = g * ez;
+            sd.ex.gn_x = v * ex;
+            sd.ex.gn_z = v * ez;
+            sd.ex.div_r = -v * r2;
+            if c.shift_taylor {
+                // (phi_other - phi_self) V_other grad_self W
+                let d = [-sgn * du * v, -sgn * dw * v, sgn * (rb - ra) * v];
+                for (gk, dk) in sd.ex.grad.iter_mut().zip(d) {
+                    gk[0] = dk * ex;
+                    gk[1] = dk * ez;
+                }
+            }
+        }
+    }
+    (sa, sb)
+}
+
+#[inline(always)]
+fn add(c: &Constants, core: &mut PairCore, extra: Option<&mut PairExtra>, s: &Side) {
+    core.ax += s.ax;
+    core.az += s.az;
+    core.drho += s.drho;
+    core.dd += s.dd;
+    core.lv += s.lv;
+    core.sig = core.sig.max(s.sig);
+    core.neighbours += 1;
+    if let Some(e) = extra {
+        if c.xsph_eps > 0.0 {
+            e.xs_x += s.ex.xs_x;
+            e.xs_z += s.ex.xs_z;
+        }
+        if c.shift {
+            e.gc_x += s.ex.gc_x;
+            e.gc_z += s.ex.gc_z;
+            e.gn_x += s.ex.gn_x;
+            e.gn_z += s.ex.gn_z;
+            e.div_r += s.ex.div_r;
+            if c.shift_taylor {
+                for (g, d) in e.grad.iter_mut().zip(s.ex.grad) {
+                    g[0] += d[0];
+                    g[1] += d[1];
+                }
+            }
+        }
+    }
+}
+
+/// Whether the optional sums are needed.
+pub fn needs_extra(c: &Constants) -> bool {
+    c.xsph_eps > 0.0 || c.shift
+}
+
+/// The index range of the fluid particles of strip `s` and the range it writes to (its own
+/// particles and the next strip's first row), for cell starts `fstarts`.
+pub fn strip_ranges(grid: &CellGrid, fstarts: &[u32], s: usize) -> ([usize; 2], [usize; 2]) {
+    let ncx = grid.ncx;
+    let row0 = (s * STRIP_ROWS).min(grid.ncz);
+    let row1 = ((s + 1) * STRIP_ROWS).min(grid.ncz);
+    let row2 = (row1 + 1).min(grid.ncz);
+    let own = [fstarts[row0 * ncx] as usize, fstarts[row1 * ncx] as usize];
+    (own, [own[0], fstarts[row2 * ncx] as usize])
+}
+
+/// Number of strips of a grid.
+pub fn strips(grid: &CellGrid) -> usize {
+    grid.ncz.div_ceil(STRIP_ROWS)
+}
+
+/// Add the pair sums of the particles of strip `own` (index range) to `core` and `extra`,
+/// which hold the strip's write range starting at index `lo`. `extra` is empty unless
+/// [`needs_extra`]. `tau` holds the SPS stresses over rho^2 or is empty, `inv_rho` 1/rho of
+/// every fluid particle, `kf` the Fourtakas factors or is empty.
+#[allow(clippy::too_many_arguments)]
+fn strip_pairs<K: Kernel>(
+    k: &K,
+    c: &Constants,
+    grid: &CellGrid,
+    f: &ParticleSet,
+    fstarts: &[u32],
+    tau: &[[f64; 3]],
+    inv_rho: &[f64],
+    kf: &[f64],
+    own: [usize; 2],
+    lo: usize,
+    core: &mut [PairCore],
+    extra: &mut [PairExtra],
+) {
+    let s2 = c.support2;
+    let with_extra = !extra.is_empty();
+    for i in own[0]..own[1] {
+        let xi = f.x[i];
+        let zi = f.z[i];
+        let si = state(f, inv_rho, kf, tau, i);
+        let mut acc = PairCore::default();
+        let mut acc_ex = PairExtra::default();
+        for (a, e, ox) in grid.block(f.cell[i], fstarts) {
+            let a = a.max(i + 1);
+            for j in a..e {
+                let dx = xi - ox - f.x[j];
+                let dz = zi - f.z[j];
+                let r2 = dx * dx + dz * dz;
+                if !(r2 < s2 && r2 > 0.0) {
+                    continue;
+                }
+                let sj = state(f, inv_rho, kf, tau, j);
+                let (sa, sb) = pair(k, c, &si, &sj, dx, dz, r2);
+                add(c, &mut acc, with_extra.then_some(&mut acc_ex), &sa);
+                let jl = j - lo;
+                add(
+                    c,
+                    &mut core[jl],
+                    if with_extra {
+                        Some(&mut extra[jl])
+                    } else {
+                        None
+                    },
+                    &sb,
+                );
+            }
+        }
+        let il = i - lo;
+        let t = &mut core[il];
+        t.ax += acc.ax;
+        t.az += acc.az;
+        t.drho += acc.drho;
+        t.dd += acc.dd;
+        t.lv += acc.lv;
+        t.sig = t.sig.max(acc.sig);
+        t.neighbours += acc.neighbours;
+        if with_extra {
+            let t = &mut extra[il];
+            t.xs_x += acc_ex.xs_x;
+            t.xs_z += acc_ex.xs_z;
+            t.gc_x += acc_ex.gc_x;
+            t.gc_z += acc_ex.gc_z;
+            t.gn_x += acc_ex.gn_x;
+            t.gn_z += acc_ex.gn_z;
+            t.div_r += acc_ex.div_r;
+            for (g, d) in t.grad.iter_mut().zip(acc_ex.grad) {
+                g[0] += d[0];
+                g[1] += d[1];
+            }
+        }
+    }
+}
+
+/// The pair sums of every fluid particle (strips in two phases, in parallel on `pool` when
+/// given). `core` and `extra` are resized to the fluid's length (`extra` to 0 unless
+/// [`needs_extra`]) and overwritten.
+#[allow(clippy::too_many_arguments)]
+pub fn all_pairs<K: Kernel>(
+    pool: Option<&rayon::ThreadPool>,
+    k: &K,
+    c: &Constants,
+    grid: &CellGrid,
+    f: &ParticleSet,
+    fstarts: &[u32],
+    tau: &[[f64; 3]],
+    core: &mut Vec<PairCore>,
+    extra: &mut Vec<PairExtra>,
+) {
+    use rayon::prelude::*;
+    let n = f.len();
+    core.clear();
+    core.resize(n, PairCore::default());
+    extra.clear();
+    if needs_extra(c) {
+        extra.resize(n, PairExtra::default());
+    }
+    let kf = fourtakas_factors(c, f);
+    let inv_rho: Vec<f64> = f.rho.iter().map(|r| 1.0 / r).collect();
+    let ns = strips(grid);
+    for phase in 0..2 {
+        // the write ranges of this phase's strips are disjoint: split the arrays along them
+        let mut jobs = Vec::new();
+        let (mut rest_c, mut rest_e) = (&mut core[..], &mut extra[..]);
+        let mut base = 0;
+        for s in (phase..ns).step_by(2) {
+            let (own, write) = strip_ranges(grid, fstarts, s);
+            if own[0] == own[1] {
+                continue;
+            }
+            let (_, tail_c) = rest_c.split_at_mut(write[0] - base);
+            let (mine_c, tail_c) = tail_c.split_at_mut(write[1] - write[0]);
+            let (mine_e, tail_e) = if rest_e.is_empty() {
+                (&mut [][..], rest_e)
+            } else {
+                let (_, t) = rest_e.split_at_mut(write[0] - base);
+                t.split_at_mut(write[1] - write[0])
+            };
+            jobs.push((own, write[0], mine_c, mine_e));
+            rest_c = tail_c;
+            rest_e = tail_e;
+            base = write[1];
+        }
+        let run = |(own, lo, cc, ee): ([usize; 2], usize, &mut [PairCore], &mut [PairExtra])| {
+            strip_pairs(k, c, grid, f, fstarts, tau, &inv_rho, &kf, own, lo, cc, ee)
+        };
+        match pool {
+            None => jobs.into_iter().for_each(run),
+            Some(p) => p.install(|| jobs.into_par_iter().for_each(run)),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The reference: each particle's sums gathered over every other particle (brute force,
+    /// minimum image), taking only the first particle's side of `pair(a, b)`. Agreement with
+    /// the strips checks both the bookkeeping and the second particle's side, which the
+    /// gather never uses.
+    fn gather<K: Kernel>(
+        k: &K,
+        c: &Constants,
+        grid: &CellGrid,
+        f: &ParticleSet,
+        tau: &[[f64; 3]],
+    ) -> (Vec<PairCore>, Vec<PairExtra>) {
+        let n = f.len();
+        let mut core = vec![PairCore::default(); n];
+        let mut extra = vec![PairExtra::default(); n];
+        let kf = fourtakas_factors(c, f);
+        let inv_rho: Vec<f64> = f.rho.iter().map(|r| 1.0 / r).collect();
+        for i in 0..n {
+            let si = state(f, &inv_rho, &kf, tau, i);
+            for j in 0..n {
+                let mut dx = f.x[i] - f.x[j];
+                if grid.is_periodic_x() {
+                    let p = grid.period_x_m;
+                    dx -= p * (dx / p).round();
+                }
+                let dz = f.z[i] - f.z[j];
+                let r2 = dx * dx + dz * dz;
+                if i == j || !(r2 < c.support2 && r2 > 0.0) {
+                    continue;
+                }
+                let sj = state(f, &inv_rho, &kf, tau, j);
+                let (sa, _) = pair(k, c, &si, &sj, dx, dz, r2);
+                add(c, &mut core[i], Some(&mut extra[i]), &sa);
+            }
+        }
+        (core, extra)
+    }
+
+    fn close(a: f64, b: f64, scale: f64) -> bool {
+        (a - b).abs() <= 1e-12 * scale
+    }
+
+    use crate::sph::equations::Tait;
+    use crate::sph::kernel::WendlandC2;
+    use crate::sph::neighbours::CellSorter;
+    use crate::sph::params::{BoundaryKind, DensityDiffusion};
+
+    /// A disordered block of water with every optional term on.
+    fn scene(periodic: bool) -> (WendlandC2, Constants, CellGrid, ParticleSet, Vec<[f64; 3]>) {
+        let dp = 0.01;
+        let h = 1.3 * dp;
+        let mut f = ParticleSet::default();
+        // a deterministic scramble (no RNG crate needed): positions jittered by 0.3 dp,
+        // velocities and densities varied, so that every term is non-trivial
+        let mut id = 0u32;
+        let frac = |s: f64| s - s.floor();
+        for iz in 0..14 {
+            for ix in 0..20 {
+                let t = id as f64;
+                let jx = 0.3 * (frac(t * 0.618_034) - 0.5) * dp;
+                let jz = 0.3 * (frac(t * 0.414_214) - 0.5) * dp;
+                let x = (ix as f64 + 0.5) * dp + jx;
+                let z = (iz as f64 + 0.5) * dp + jz;
+                let u = 0.3 * (frac(t * 0.732_051) - 0.5);
+                let w = 0.3 * (frac(t * 0.236_068) - 0.5);
+                let rho = 1000.0 + 5.0 * (frac(t * 0.302_776) - 0.5);
+                f.push_fluid(id, x, z, u, w, rho);
+                id += 1;
+            }
+        }
+        f.finish();
+        let eos = Tait::new(1000.0, 20.0);
+        for i in 0..f.len() {
+            f.p[i] = eos.pressure(f.rho[i]);
+            f.pt[i] = f.p[i] / (f.rho[i] * f.rho[i]);
+        }
+        let k = WendlandC2::with_h(h);
+        let c = Constants {
+            h,
+            dp,
+            support2: 4.0 * h * h,
+            eta2: 0.01 * h * h,
+            mass: 1000.0 * dp * dp,
+            eos,
+            alpha_c0: 0.02 * 20.0,
+            alpha_c0_bound: 0.02 * 20.0,
+            g: [0.0, -9.81],
+            diffusion: DensityDiffusion::Fourtakas,
+            delta_coef: 2.0 * 0.1 * h * 20.0,
+            fourtakas_k: 1000.0 * 9.81,
+            xsph_eps: 0.5,
+            shift: true,
+            shift_taylor: true,
+            w_dp: k.w(dp),
+            nu: 1e-6,
+            friction_k: 0.0,
+            sps: true,
+            boundary: BoundaryKind::Dynamic,
+            lj_d: 0.0,
+            nt_beta: 0.0,
+        };
+        let grid = if periodic {
+            CellGrid::periodic_x(0.0, 0.2, -0.02, 0.2, 2.0 * h).unwrap()
+        } else {
+            CellGrid::new(-0.02, 0.25, -0.02, 0.2, 2.0 * h)
+        };
+        let tau = (0..f.len())
+            .map(|i| {
+                let t = i as f64;
+                [
+                    1e-6 * (frac(t * 0.1) - 0.5),
+                    1e-6 * (frac(t * 0.2) - 0.5),
+                    1e-6 * (frac(t * 0.3) - 0.5),
+                ]
+            })
+            .collect();
+        (k, c, grid, f, tau)
+    }
+
+    #[test]
+    fn strips_equal_the_gather_on_open_and_periodic_grids_and_any_thread_count() {
+        for periodic in [false, true] {
+            let (k, c, grid, mut f, tau0) = scene(periodic);
+            let mut starts = Vec::new();
+            // sort (the ids record the permutation, so tau follows its particle)
+            CellSorter::default().sort(&grid, &mut f, &mut starts);
+            let tau: Vec<[f64; 3]> = f.id.iter().map(|&id| tau0[id as usize]).collect();
+            let (gc, ge) = gather(&k, &c, &grid, &f, &tau);
+            let (mut core, mut extra) = (Vec::new(), Vec::new());
+            all_pairs(
+                None, &k, &c, &grid, &f, &starts, &tau, &mut core, &mut extra,
+            );
+            let scale_a = gc.iter().map(|r| r.ax.abs()).fold(0.0, f64::max);
+            let scale_d = gc.iter().map(|r| r.drho.abs()).fold(0.0, f64::max);
+            let scale_dd = gc.iter().map(|r| r.dd.abs()).fold(0.0, f64::max);
+            let scale_l = gc.iter().map(|r| r.lv.abs()).fold(0.0, f64::max);
+            let scale_g = ge.iter().map(|r| r.gc_x.abs()).fold(0.0, f64::max);
+            let scale_x = ge.iter().map(|r| r.xs_x.abs()).fold(0.0, f64::max);
+            let scale_t = ge.iter().map(|r| r.grad[2][0].abs()).fold(0.0, f64::max);
+            assert!(scale_a > 0.0 && scale_dd > 0.0 && scale_l > 0.0 && scale_g > 0.0);
+            assert!(scale_x > 0.0 && scale_t > 0.0);
+            for i in 0..f.len() {
+                let (a, b) = (&gc[i], &core[i]);
+                assert_eq!(a.neighbours, b.neighbours, "particle {i}");
+                assert!(a.neighbours > 0);
+                assert!(
+                    close(a.ax, b.ax, scale_a) && close(a.az, b.az, scale_a),
+                    "{i}: {a:?} {b:?}"
+                );
+                assert!(close(a.drho, b.drho, scale_d), "{i}: {a:?} {b:?}");
+                assert!(close(a.dd, b.dd, scale_dd), "{i}: {a:?} {b:?}");
+                assert!(close(a.lv, b.lv, scale_l), "{i}: {a:?} {b:?}");
+                assert!(a.sig == b.sig, "{i}");
+                let (a, b) = (&ge[i], &extra[i]);
+                assert!(close(a.xs_x, b.xs_x, scale_x) && close(a.xs_z, b.xs_z, scale_x));
+                assert!(close(a.gc_x, b.gc_x, scale_g) && close(a.gc_z, b.gc_z, scale_g));
+                assert!(close(a.gn_x, b.gn_x, scale_g) && close(a.gn_z, b.gn_z, scale_g));
+                assert!(close(a.div_r, b.div_r, scale_g * c.h));
+                for m in 0..3 {
+                    let s = ge.iter().map(|r| r.grad[m][0].abs()).fold(0.0, f64::max);
+                    assert!(close(a.grad[m][0], b.grad[m][0], s), "{i} grad {m}");
+                    assert!(close(a.grad[m][1], b.grad[m][1], s), "{i} grad {m}");
+                }
+            }
+            // the same numbers, bit for bit, on 2 and 3 threads
+            for threads in [2, 3] {
+                let pool = rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads)
+                    .build()
+                    .unwrap();
+                let (mut c2, mut e2) = (Vec::new(), Vec::new());
+                all_pairs(
+                    Some(&pool),
+                    &k,
+                    &c,
+                    &grid,
+                    &f,
+                    &starts,
+                    &tau,
+                    &mut c2,
+                    &mut e2,
+                );
+                assert!(c2 == core && e2 == extra, "{threads} threads");
+            }
+        }
+    }
+}
