@@ -9,7 +9,8 @@
 //! settling) are enum choices in [`SphParams`].
 //!
 //! Layout: [`ParticleSet`] (structure-of-arrays), [`neighbours`] (cell-linked list with
-//! particles sorted by cell), [`kernel`], [`equations`] (EOS and the one-pass rate loop),
+//! particles sorted by cell), [`kernel`], [`equations`] (EOS, the fluid pairs evaluated once
+//! each in cell strips, then the per-particle boundary gather),
 //! [`integrator`], [`timestep`], [`boundary`] (moving walls), [`energy`], [`diagnostics`],
 //! [`cases`], [`vtk`], [`checkpoint`], [`run`] (the driver), [`SphWorld`].
 
