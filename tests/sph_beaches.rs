@@ -309,7 +309,7 @@ fn issue_6_synolakis_profiles_and_runup() {
     assert!(bl <= 1.2, "bed layer ratio {bl}");
 }
 
-/// The Synolakis run-up at d/25 and d/30 (h = 1.5 dp, 2 threads; about 40 minutes): each
+/// The Synolakis run-up at d/25 and d/30 (h = 1.5 dp, 2 threads; about 37 minutes): each
 /// within 10 % of the laboratory's and the two within 5 % of each other (the resolution no
 /// longer moves it). With the droplet rule (`sph::droplets`, on by default since session 11),
 /// measured on 1 thread (CLI): R/d 0.474, 0.508, 0.556, 0.561 at d/15, d/20, d/25, d/30
@@ -319,9 +319,13 @@ fn issue_6_synolakis_profiles_and_runup() {
 /// (session 9) it was 0.493, 0.526, 0.538, 0.556 and this test ran at d/20 and d/25 (0.5257,
 /// 0.5384 as the test, session 10); the rule moved d/20 to 0.508 and d/25 to 0.556, 9.4 %
 /// apart, so the pair moved up one resolution (session 12). On the continuity walls it was
-/// 0.425, 0.533, 0.701, 0.795 from d/15 (cases/synolakis.rs). Not yet run as this test.
+/// 0.425, 0.533, 0.701, 0.795 from d/15 (cases/synolakis.rs). As this test (session 13, with
+/// each fluid pair evaluated once, `sph::equations::pairs`, which sums in another order):
+/// 0.5502 and 0.5551 (+0.9 and +1.8 %, 0.9 % apart; 2,206 s on 2 threads): the rounding-level
+/// change moved d/25 by 1.0 % and d/30 by 1.1 % against the CLI runs above, the size of a
+/// breaking run's sensitivity to the order of its sums.
 #[test]
-#[ignore = "slow: two Synolakis runs, 14,400 and 20,700 particles, about 40 minutes on 2 threads"]
+#[ignore = "slow: two Synolakis runs, 14,400 and 20,700 particles, about 37 minutes on 2 threads"]
 fn issue_6_synolakis_runup_converges() {
     let lab = lab_runup_over_d(0.3).unwrap();
     let mut r = Vec::new();
