@@ -40,36 +40,57 @@ pub struct PairCore {
     pub neighbours: u32,
 }
 
-/// The optional sums (XSPH, shifting, the shifting's Taylor gradients), over the mass.
+/// The optional sums (XSPH, shifting, the shifting's Taylor gradients): the fluid
+/// neighbours' parts of the [`super::FluidRate`] fields of the same names, over the mass.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[allow(missing_docs)]
 pub struct PairExtra {
-    /// XSPH `-sum_b v_ab W 2/(rho_a + rho_b)`, x.
     pub xs_x: f64,
-    /// The same, z.
     pub xs_z: f64,
-    /// Anti-paired concentration gradient, x.
     pub gc_x: f64,
-    /// The same, z.
     pub gc_z: f64,
-    /// Plain concentration gradient, x.
     pub gn_x: f64,
-    /// The same, z.
     pub gn_z: f64,
-    /// Divergence of position.
     pub div_r: f64,
-    /// Gradients of `[u, w, rho]`, each `[d/dx, d/dz]`.
     pub grad: [[f64; 2]; 3],
+}
+
+impl PairCore {
+    /// Add another particle's (or pair's) sums to these.
+    #[inline(always)]
+    fn merge(&mut self, o: &PairCore) {
+        self.ax += o.ax;
+        self.az += o.az;
+        self.drho += o.drho;
+        self.dd += o.dd;
+        self.lv += o.lv;
+        self.sig = self.sig.max(o.sig);
+        self.neighbours += o.neighbours;
+    }
+}
+
+impl PairExtra {
+    /// Add other sums to these.
+    #[inline(always)]
+    fn merge(&mut self, o: &PairExtra) {
+        self.xs_x += o.xs_x;
+        self.xs_z += o.xs_z;
+        self.gc_x += o.gc_x;
+        self.gc_z += o.gc_z;
+        self.gn_x += o.gn_x;
+        self.gn_z += o.gn_z;
+        self.div_r += o.div_r;
+        for (g, d) in self.grad.iter_mut().zip(o.grad) {
+            g[0] += d[0];
+            g[1] += d[1];
+        }
+    }
 }
 
 /// What one pair adds to one of its particles.
 #[derive(Debug, Clone, Copy, Default)]
 struct Side {
-    ax: f64,
-    az: f64,
-    drho: f64,
-    dd: f64,
-    lv: f64,
-    sig: f64,
+    core: PairCore,
     ex: PairExtra,
 }
 
@@ -123,7 +144,8 @@ fn pair<K: Kernel>(
     r2: f64,
 ) -> (Side, Side) {
     let mut sa = Side::default();
-    let mut sb = Side::default();
+    sa.core.neighbours = 1;
+    let mut sb = sa;
     let h = c.h;
     let r = r2.sqrt();
     let fac = k.grad_factor(r);
@@ -133,22 +155,22 @@ fn pair<K: Kernel>(
     let inv = 1.0 / (r2 + c.eta2);
     let (ra, rb) = (a.rho, b.rho);
     let cont = vr * fac;
-    sa.drho = cont;
-    sb.drho = cont;
+    sa.core.drho = cont;
+    sb.core.drho = cont;
     let mut pij = a.pt + b.pt;
     if vr < 0.0 {
         let pi = -c.alpha_c0 * h * vr * inv * 2.0 / (ra + rb);
         pij += pi;
-        sa.lv = pi * cont;
+        sa.core.lv = pi * cont;
     }
     let s = h * vr.abs() * inv;
-    sa.sig = s;
-    sb.sig = s;
+    sa.core.sig = s;
+    sb.core.sig = s;
     let (fx, fz) = (pij * fac * dx, pij * fac * dz);
-    sa.ax = -fx;
-    sa.az = -fz;
-    sb.ax = fx;
-    sb.az = fz;
+    sa.core.ax = -fx;
+    sa.core.az = -fz;
+    sb.core.ax = fx;
+    sb.core.az = fz;
     if c.diffusion != DensityDiffusion::None {
         let (mut da, mut db) = (rb - ra, ra - rb);
         if c.diffusion == DensityDiffusion::Fourtakas {
@@ -166,16 +188,16 @@ fn pair<K: Kernel>(
             db -= rb * (xb / 7.0) * (1.0 - 5.0 * xb / 14.0);
         }
         let g = -fac * r2 * inv;
-        sa.dd = da * g * b.inv_rho;
-        sb.dd = db * g * a.inv_rho;
+        sa.core.dd = da * g * b.inv_rho;
+        sb.core.dd = db * g * a.inv_rho;
     }
     if c.nu > 0.0 {
         let kf = 4.0 * c.nu * fac * r2 / ((ra + rb) * (r2 + c.eta2));
-        sa.ax += kf * du;
-        sa.az += kf * dw;
-        sb.ax -= kf * du;
-        sb.az -= kf * dw;
-        sa.lv -= kf * (du * du + dw * dw);
+        sa.core.ax += kf * du;
+        sa.core.az += kf * dw;
+        sb.core.ax -= kf * du;
+        sb.core.az -= kf * dw;
+        sa.core.lv -= kf * (du * du + dw * dw);
     }
     if c.sps {
         let txx = a.tau[0] + b.tau[0];
@@ -183,14 +205,14 @@ fn pair<K: Kernel>(
         let tzz = a.tau[2] + b.tau[2];
         let sx = (txx * dx + txz * dz) * fac;
         let sz = (txz * dx + tzz * dz) * fac;
-        sa.ax += sx;
-        sa.az += sz;
-        sb.ax -= sx;
-        sb.az -= sz;
-        sa.lv -= sx * du + sz * dw;
+        sa.core.ax += sx;
+        sa.core.az += sz;
+        sb.core.ax -= sx;
+        sb.core.az -= sz;
+        sa.core.lv -= sx * du + sz * dw;
     }
     // the loss a_ab . v_ab is the same seen from either particle
-    sb.lv = sa.lv;
+    sb.core.lv = sa.core.lv;
     if c.xsph_eps > 0.0 {
         let g = k.w(r) * 2.0 / (ra + rb);
         sa.ex.xs_x = -du * g;
@@ -227,32 +249,10 @@ fn pair<K: Kernel>(
 }
 
 #[inline(always)]
-fn add(c: &Constants, core: &mut PairCore, extra: Option<&mut PairExtra>, s: &Side) {
-    core.ax += s.ax;
-    core.az += s.az;
-    core.drho += s.drho;
-    core.dd += s.dd;
-    core.lv += s.lv;
-    core.sig = core.sig.max(s.sig);
-    core.neighbours += 1;
+fn add(core: &mut PairCore, extra: Option<&mut PairExtra>, s: &Side) {
+    core.merge(&s.core);
     if let Some(e) = extra {
-        if c.xsph_eps > 0.0 {
-            e.xs_x += s.ex.xs_x;
-            e.xs_z += s.ex.xs_z;
-        }
-        if c.shift {
-            e.gc_x += s.ex.gc_x;
-            e.gc_z += s.ex.gc_z;
-            e.gn_x += s.ex.gn_x;
-            e.gn_z += s.ex.gn_z;
-            e.div_r += s.ex.div_r;
-            if c.shift_taylor {
-                for (g, d) in e.grad.iter_mut().zip(s.ex.grad) {
-                    g[0] += d[0];
-                    g[1] += d[1];
-                }
-            }
-        }
+        e.merge(&s.ex);
     }
 }
 
@@ -315,43 +315,20 @@ fn strip_pairs<K: Kernel>(
                 }
                 let sj = state(f, inv_rho, kf, tau, j);
                 let (sa, sb) = pair(k, c, &si, &sj, dx, dz, r2);
-                add(c, &mut acc, with_extra.then_some(&mut acc_ex), &sa);
+                add(&mut acc, with_extra.then_some(&mut acc_ex), &sa);
                 let jl = j - lo;
-                add(
-                    c,
-                    &mut core[jl],
-                    if with_extra {
-                        Some(&mut extra[jl])
-                    } else {
-                        None
-                    },
-                    &sb,
-                );
+                add(&mut core[jl], extra.get_mut(jl), &sb);
             }
         }
         let il = i - lo;
-        let t = &mut core[il];
-        t.ax += acc.ax;
-        t.az += acc.az;
-        t.drho += acc.drho;
-        t.dd += acc.dd;
-        t.lv += acc.lv;
-        t.sig = t.sig.max(acc.sig);
-        t.neighbours += acc.neighbours;
-        if with_extra {
-            let t = &mut extra[il];
-            t.xs_x += acc_ex.xs_x;
-            t.xs_z += acc_ex.xs_z;
-            t.gc_x += acc_ex.gc_x;
-            t.gc_z += acc_ex.gc_z;
-            t.gn_x += acc_ex.gn_x;
-            t.gn_z += acc_ex.gn_z;
-            t.div_r += acc_ex.div_r;
-            for (g, d) in t.grad.iter_mut().zip(acc_ex.grad) {
-                g[0] += d[0];
-                g[1] += d[1];
-            }
-        }
+        add(
+            &mut core[il],
+            extra.get_mut(il),
+            &Side {
+                core: acc,
+                ex: acc_ex,
+            },
+        );
     }
 }
 
@@ -449,7 +426,7 @@ mod tests {
                 }
                 let sj = state(f, &inv_rho, &kf, tau, j);
                 let (sa, _) = pair(k, c, &si, &sj, dx, dz, r2);
-                add(c, &mut core[i], Some(&mut extra[i]), &sa);
+                add(&mut core[i], Some(&mut extra[i]), &sa);
             }
         }
         (core, extra)
