@@ -134,7 +134,7 @@ fn state(f: &ParticleSet, inv_rho: &[f64], kf: &[f64], tau: &[[f64; 3]], i: usiz
 /// The terms of pair (a, b) at separation `r_ab = (dx, dz)`, `r2 = |r_ab|^2` within the
 /// support, for a and for b (see [`super::rates`] for each term).
 #[inline(always)]
-fn pair<K: Kernel>(
+fn pair<K: Kernel, const EXTRA: bool>(
     k: &K,
     c: &Constants,
     a: &State,
@@ -213,14 +213,14 @@ fn pair<K: Kernel>(
     }
     // the loss a_ab . v_ab is the same seen from either particle
     sb.core.lv = sa.core.lv;
-    if c.xsph_eps > 0.0 {
+    if EXTRA && c.xsph_eps > 0.0 {
         let g = k.w(r) * 2.0 / (ra + rb);
         sa.ex.xs_x = -du * g;
         sa.ex.xs_z = -dw * g;
         sb.ex.xs_x = du * g;
         sb.ex.xs_z = dw * g;
     }
-    if c.shift {
+    if EXTRA && c.shift {
         let q = k.w(r) / c.w_dp;
         let q2 = q * q;
         let anti = 1.0 + 0.2 * q2 * q2;
@@ -280,9 +280,11 @@ pub fn strips(grid: &CellGrid) -> usize {
 /// Add the pair sums of the particles of strip `own` (index range) to `core` and `extra`,
 /// which hold the strip's write range starting at index `lo`. `extra` is empty unless
 /// [`needs_extra`]. `tau` holds the SPS stresses over rho^2 or is empty, `inv_rho` 1/rho of
-/// every fluid particle, `kf` the Fourtakas factors or is empty.
+/// every fluid particle, `kf` the Fourtakas factors or is empty. `EXTRA` is
+/// [`needs_extra`]: without it the optional sums are compiled out of the loop (they would
+/// otherwise hold registers in every pair).
 #[allow(clippy::too_many_arguments)]
-fn strip_pairs<K: Kernel>(
+fn strip_pairs<K: Kernel, const EXTRA: bool>(
     k: &K,
     c: &Constants,
     grid: &CellGrid,
@@ -297,7 +299,8 @@ fn strip_pairs<K: Kernel>(
     extra: &mut [PairExtra],
 ) {
     let s2 = c.support2;
-    let with_extra = !extra.is_empty();
+    let with_extra = EXTRA;
+    debug_assert_eq!(EXTRA, !extra.is_empty());
     for i in own[0]..own[1] {
         let xi = f.x[i];
         let zi = f.z[i];
@@ -314,16 +317,20 @@ fn strip_pairs<K: Kernel>(
                     continue;
                 }
                 let sj = state(f, inv_rho, kf, tau, j);
-                let (sa, sb) = pair(k, c, &si, &sj, dx, dz, r2);
+                let (sa, sb) = pair::<K, EXTRA>(k, c, &si, &sj, dx, dz, r2);
                 add(&mut acc, with_extra.then_some(&mut acc_ex), &sa);
                 let jl = j - lo;
-                add(&mut core[jl], extra.get_mut(jl), &sb);
+                add(
+                    &mut core[jl],
+                    if EXTRA { extra.get_mut(jl) } else { None },
+                    &sb,
+                );
             }
         }
         let il = i - lo;
         add(
             &mut core[il],
-            extra.get_mut(il),
+            if EXTRA { extra.get_mut(il) } else { None },
             &Side {
                 core: acc,
                 ex: acc_ex,
@@ -382,7 +389,11 @@ pub fn all_pairs<K: Kernel>(
             base = write[1];
         }
         let run = |(own, lo, cc, ee): ([usize; 2], usize, &mut [PairCore], &mut [PairExtra])| {
-            strip_pairs(k, c, grid, f, fstarts, tau, &inv_rho, &kf, own, lo, cc, ee)
+            if ee.is_empty() {
+                strip_pairs::<K, false>(k, c, grid, f, fstarts, tau, &inv_rho, &kf, own, lo, cc, ee)
+            } else {
+                strip_pairs::<K, true>(k, c, grid, f, fstarts, tau, &inv_rho, &kf, own, lo, cc, ee)
+            }
         };
         match pool {
             None => jobs.into_iter().for_each(run),
@@ -425,7 +436,7 @@ mod tests {
                     continue;
                 }
                 let sj = state(f, &inv_rho, &kf, tau, j);
-                let (sa, _) = pair(k, c, &si, &sj, dx, dz, r2);
+                let (sa, _) = pair::<K, true>(k, c, &si, &sj, dx, dz, r2);
                 add(&mut core[i], Some(&mut extra[i]), &sa);
             }
         }
