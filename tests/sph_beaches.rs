@@ -287,7 +287,10 @@ fn issue_6_synolakis_profiles_and_runup() {
     // 0.0138, 0.0264, 0.508 (-6.8 %), bed layer 0.98, 865 s sharing the machine; d/25 (CLI):
     // 0.012, 0.034, 0.556 (+2.0 %); session 12 (CLI, 1 thread): d/15 0.018, 0.023, 0.474
     // (-13.1 %); d/30 0.011, 0.037, 0.561 (+2.8 %), 2,880 s; d/35 (dp 0.0043, 2 threads)
-    // 0.010, 0.041, 0.575 (+5.4 %).
+    // 0.010, 0.041, 0.575 (+5.4 %). Session 13, each fluid pair evaluated once
+    // (sph::equations::pairs: the same scheme, its sums in another order), as this test:
+    // 0.0138, 0.0264, 0.528 (-3.1 %), bed layer 0.98: the profiles to three digits, the
+    // run-up 3.9 % up from rounding alone (1.0-1.1 % at d/25 and d/30, the convergence test).
     // The run-up settles on the lab's (within 0.526-0.556 d from d/20 to d/30); the t* = 20
     // RMS is the breaking front's lead, which grows with resolution and passes 0.03 d at d/25. On the
     // dynamic boundary's continuity walls (sessions 4-8) the swash rode 1.7 dp over the bed

@@ -70,6 +70,7 @@
 //! | 25, droplet rule | 14,369 | extrapolated, 0.003 | 0.012 | 0.034 | 0.556 (+2.0 %) | 1,373 s |
 //! | 30, droplet rule | 20,693 | extrapolated, 0.003 | 0.011 | 0.037 | 0.561 (+2.8 %) | 2,880 s |
 //! | 35 (dp 4.3 mm), droplet rule | 27,980 | extrapolated, 0.003 | 0.010 | 0.041 | 0.575 (+5.4 %) | 4,654 s (2 threads) |
+//! | 20, pair pass (s13) | 9,196 | extrapolated, 0.003 | 0.014 | 0.026 | 0.528 (-3.1 %) | (as the d/20 test) |
 //! | 25, pair pass (s13) | 14,369 | extrapolated, 0.003 | | | 0.550 (+0.9 %) | 2,206 s with d/30, 2 threads |
 //! | 30, pair pass (s13) | 20,693 | extrapolated, 0.003 | | | 0.555 (+1.8 %) | (as the test) |
 //! | 10 | 2,297 | continuity, 0 (h = 2 dp) | 0.019 | 0.041 | 0.182 | 67 s |
@@ -90,9 +91,10 @@
 //! comes at t* 43-45 at d/30-d/35 against 40 at d/15, as the finer film climbs for longer.)
 //! (Session 13, the "pair pass" rows: the same scheme with each fluid pair evaluated once,
 //! [`crate::sph::equations::pairs`], which sums each particle's terms in another order; run as
-//! the ignored `issue_6_synolakis_runup_converges`. The run-up moved 1.0-1.1 % at d/25 and
-//! d/30: that is how much a breaking run's maximum depends on rounding, and it bounds what a
-//! single resolution step below 1 % can be said to show.)
+//! the ignored `issue_6_synolakis_runup_converges` and, at d/20, `issue_6_synolakis_profiles_and_runup`.
+//! The profiles agree to three digits; the run-up moved 3.9 % at d/20 and 1.0-1.1 % at d/25
+//! and d/30: that is how much a breaking run's maximum depends on rounding, and it bounds what
+//! a resolution step of that size can be said to show.)
 //! (Continuity rows to d/25: session 4, re-run at d/20 and d/25 in session 9 to the same
 //! numbers. Session 4 also measured h = 2 dp and the bed viscosity `visco_bound_factor = 1`
 //! on continuity walls: d/25 0.688, a clump of five particles sliding 0.2 d above the film
