@@ -94,75 +94,87 @@ struct Side {
     ex: PairExtra,
 }
 
-/// The state of one particle that its pairs read.
-#[derive(Debug, Clone, Copy)]
+/// The state of one particle that its pairs read, packed in one cache line (one base
+/// pointer in the pair loop instead of eight, and one bounds check per cell range).
+#[derive(Debug, Clone, Copy, Default)]
+#[repr(C, align(64))]
 struct State {
+    x: f64,
+    z: f64,
     u: f64,
     w: f64,
     rho: f64,
     /// 1/rho, m^3/kg (precomputed: a pair then needs no division for the diffusion).
     inv_rho: f64,
     pt: f64,
-    /// Fourtakas `rho |g| / (B + P)`, 1/m.
+    /// Fourtakas `rho |g| / (B + P)`, 1/m (0 unless Fourtakas).
     kf: f64,
-    tau: [f64; 3],
 }
 
-/// Fourtakas' `rho |g| / (B + P)` of every fluid particle (1/m; empty unless Fourtakas).
-fn fourtakas_factors(c: &Constants, f: &ParticleSet) -> Vec<f64> {
-    if c.diffusion != DensityDiffusion::Fourtakas {
-        return Vec::new();
-    }
+/// The packed [`State`] of every fluid particle.
+fn states(c: &Constants, f: &ParticleSet) -> Vec<State> {
+    let fourtakas = c.diffusion == DensityDiffusion::Fourtakas;
     (0..f.len())
-        .map(|i| c.fourtakas_k * (f.rho[i] / c.eos.rho0) / (c.eos.b + f.p[i]))
+        .map(|i| State {
+            x: f.x[i],
+            z: f.z[i],
+            u: f.u[i],
+            w: f.w[i],
+            rho: f.rho[i],
+            inv_rho: 1.0 / f.rho[i],
+            pt: f.pt[i],
+            // Fourtakas' rho |g| / (B + P)
+            kf: if fourtakas {
+                c.fourtakas_k * (f.rho[i] / c.eos.rho0) / (c.eos.b + f.p[i])
+            } else {
+                0.0
+            },
+        })
         .collect()
 }
 
-#[inline(always)]
-fn state(f: &ParticleSet, inv_rho: &[f64], kf: &[f64], tau: &[[f64; 3]], i: usize) -> State {
-    State {
-        u: f.u[i],
-        w: f.w[i],
-        rho: f.rho[i],
-        inv_rho: inv_rho[i],
-        pt: f.pt[i],
-        kf: if kf.is_empty() { 0.0 } else { kf[i] },
-        tau: if tau.is_empty() { [0.0; 3] } else { tau[i] },
-    }
-}
-
 /// The terms of pair (a, b) at separation `r_ab = (dx, dz)`, `r2 = |r_ab|^2` within the
-/// support, for a and for b (see [`super::rates`] for each term).
+/// support, `r = |r_ab|` and the kernel's `fac = (1/r) dW/dr` there, for a and for b (see
+/// [`super::rates`] for each term). `ta` and `tb` are the SPS stresses over rho^2 of a and b
+/// (read only with SPS on).
 #[inline(always)]
+#[allow(clippy::too_many_arguments)]
 fn pair<K: Kernel, const EXTRA: bool>(
     k: &K,
     c: &Constants,
     a: &State,
     b: &State,
+    ta: &[f64; 3],
+    tb: &[f64; 3],
     dx: f64,
     dz: f64,
     r2: f64,
+    r: f64,
+    fac: f64,
 ) -> (Side, Side) {
     let mut sa = Side::default();
     sa.core.neighbours = 1;
     let mut sb = sa;
     let h = c.h;
-    let r = r2.sqrt();
-    let fac = k.grad_factor(r);
     let du = a.u - b.u;
     let dw = a.w - b.w;
     let vr = du * dx + dw * dz;
-    let inv = 1.0 / (r2 + c.eta2);
     let (ra, rb) = (a.rho, b.rho);
+    // one division for 1/(r^2 + eta^2) and 1/(rho_a + rho_b)
+    let (d, rsum) = (r2 + c.eta2, ra + rb);
+    let q = 1.0 / (d * rsum);
+    let inv = q * rsum;
     let cont = vr * fac;
     sa.core.drho = cont;
     sb.core.drho = cont;
-    let mut pij = a.pt + b.pt;
-    if vr < 0.0 {
-        let pi = -c.alpha_c0 * h * vr * inv * 2.0 / (ra + rb);
-        pij += pi;
-        sa.core.lv = pi * cont;
-    }
+    // Monaghan's Pi_ab = -alpha c0 h v.r / ((r^2 + eta^2) rho_bar), approaching pairs only
+    let pi = if vr < 0.0 {
+        -2.0 * c.alpha_c0 * h * vr * inv * (q * d)
+    } else {
+        0.0
+    };
+    let pij = a.pt + b.pt + pi;
+    sa.core.lv = pi * cont;
     let s = h * vr.abs() * inv;
     sa.core.sig = s;
     sb.core.sig = s;
@@ -182,17 +194,20 @@ fn pair<K: Kernel, const EXTRA: bool>(
             // is ~1e-9 of it). About a rather than about rho0 (DualSPHysics, whose form
             // assumes dP = rho0 g dz): a tank at rest in SPH equilibrium (the still-water
             // lattice of cases/hydrostatic.rs) sees no diffusion at any depth.
+            // (x/7) (1 - 5x/14) = x (1/7 - 5x/98), without a division
+            const C1: f64 = 1.0 / 7.0;
+            const C2: f64 = 5.0 / 98.0;
             let xa = a.kf * dz;
-            da -= ra * (xa / 7.0) * (1.0 - 5.0 * xa / 14.0);
+            da -= ra * xa * (C1 - C2 * xa);
             let xb = -b.kf * dz;
-            db -= rb * (xb / 7.0) * (1.0 - 5.0 * xb / 14.0);
+            db -= rb * xb * (C1 - C2 * xb);
         }
         let g = -fac * r2 * inv;
         sa.core.dd = da * g * b.inv_rho;
         sb.core.dd = db * g * a.inv_rho;
     }
     if c.nu > 0.0 {
-        let kf = 4.0 * c.nu * fac * r2 / ((ra + rb) * (r2 + c.eta2));
+        let kf = 4.0 * c.nu * fac * r2 * q;
         sa.core.ax += kf * du;
         sa.core.az += kf * dw;
         sb.core.ax -= kf * du;
@@ -200,9 +215,9 @@ fn pair<K: Kernel, const EXTRA: bool>(
         sa.core.lv -= kf * (du * du + dw * dw);
     }
     if c.sps {
-        let txx = a.tau[0] + b.tau[0];
-        let txz = a.tau[1] + b.tau[1];
-        let tzz = a.tau[2] + b.tau[2];
+        let txx = ta[0] + tb[0];
+        let txz = ta[1] + tb[1];
+        let tzz = ta[2] + tb[2];
         let sx = (txx * dx + txz * dz) * fac;
         let sz = (txz * dx + tzz * dz) * fac;
         sa.core.ax += sx;
@@ -248,14 +263,6 @@ fn pair<K: Kernel, const EXTRA: bool>(
     (sa, sb)
 }
 
-#[inline(always)]
-fn add(core: &mut PairCore, extra: Option<&mut PairExtra>, s: &Side) {
-    core.merge(&s.core);
-    if let Some(e) = extra {
-        e.merge(&s.ex);
-    }
-}
-
 /// Whether the optional sums are needed.
 pub fn needs_extra(c: &Constants) -> bool {
     c.xsph_eps > 0.0 || c.shift
@@ -277,65 +284,111 @@ pub fn strips(grid: &CellGrid) -> usize {
     grid.ncz.div_ceil(STRIP_ROWS)
 }
 
+/// A candidate neighbour: index, separation and squared distance.
+#[derive(Debug, Clone, Copy, Default)]
+struct Candidate {
+    dx: f64,
+    dz: f64,
+    r2: f64,
+    j: usize,
+}
+
+/// One particle's fluid neighbours after it in the sorted order (scratch reused between
+/// particles): the neighbours, and the distance and kernel factor `(r, F)` of each.
+#[derive(Debug, Default)]
+struct Neighbours {
+    near: Vec<Candidate>,
+    rf: Vec<(f64, f64)>,
+}
+
+impl Neighbours {
+    /// Collect the neighbours of `si` among the candidates `st[a..e]` of each range (shifted
+    /// by the range's periodic offset), then their distances and kernel factors. The
+    /// candidates are written unconditionally and kept by advancing the count (no branch to
+    /// mispredict on the distance test), and the square roots and kernel factors are taken
+    /// in a separate loop, off the pairs' dependency chain. Returns the number of neighbours.
+    fn collect<K: Kernel>(
+        &mut self,
+        k: &K,
+        s2: f64,
+        si: &State,
+        st: &[State],
+        ranges: &[(usize, usize, f64)],
+    ) -> usize {
+        let cand: usize = ranges.iter().map(|&(a, e, _)| e - a).sum();
+        if self.near.len() < cand {
+            self.near.resize(cand, Candidate::default());
+            self.rf.resize(cand, (0.0, 0.0));
+        }
+        let near = &mut self.near[..cand];
+        let mut n = 0;
+        for &(a, e, ox) in ranges {
+            for (j, sj) in (a..e).zip(&st[a..e]) {
+                let dx = si.x - ox - sj.x;
+                let dz = si.z - sj.z;
+                let r2 = dx * dx + dz * dz;
+                // n < cand: at most one slot per candidate so far
+                near[n] = Candidate { dx, dz, r2, j };
+                n += ((r2 < s2) & (r2 > 0.0)) as usize;
+            }
+        }
+        for (c, rf) in self.near[..n].iter().zip(&mut self.rf[..n]) {
+            let r = c.r2.sqrt();
+            *rf = (r, k.grad_factor(r));
+        }
+        n
+    }
+}
+
 /// Add the pair sums of the particles of strip `own` (index range) to `core` and `extra`,
 /// which hold the strip's write range starting at index `lo`. `extra` is empty unless
-/// [`needs_extra`]. `tau` holds the SPS stresses over rho^2 or is empty, `inv_rho` 1/rho of
-/// every fluid particle, `kf` the Fourtakas factors or is empty. `EXTRA` is
-/// [`needs_extra`]: without it the optional sums are compiled out of the loop (they would
-/// otherwise hold registers in every pair).
+/// [`needs_extra`]. `tau` holds the SPS stresses over rho^2 or is empty, `st` the packed
+/// state of every fluid particle. `EXTRA` is [`needs_extra`]: without it the optional sums
+/// are compiled out of the loop (they would otherwise hold registers in every pair).
 #[allow(clippy::too_many_arguments)]
 fn strip_pairs<K: Kernel, const EXTRA: bool>(
     k: &K,
     c: &Constants,
     grid: &CellGrid,
-    f: &ParticleSet,
+    cell: &[u32],
     fstarts: &[u32],
     tau: &[[f64; 3]],
-    inv_rho: &[f64],
-    kf: &[f64],
+    st: &[State],
     own: [usize; 2],
     lo: usize,
     core: &mut [PairCore],
     extra: &mut [PairExtra],
 ) {
+    const NO_TAU: [f64; 3] = [0.0; 3];
     let s2 = c.support2;
-    let with_extra = EXTRA;
     debug_assert_eq!(EXTRA, !extra.is_empty());
+    let mut nb = Neighbours::default();
     for i in own[0]..own[1] {
-        let xi = f.x[i];
-        let zi = f.z[i];
-        let si = state(f, inv_rho, kf, tau, i);
+        let si = st[i];
+        let ta = if c.sps { &tau[i] } else { &NO_TAU };
+        let mut ranges = grid.block(cell[i], fstarts);
+        for r in ranges.iter_mut() {
+            r.0 = r.0.max(i + 1).min(r.1);
+        }
+        let n = nb.collect(k, s2, &si, st, &ranges);
         let mut acc = PairCore::default();
         let mut acc_ex = PairExtra::default();
-        for (a, e, ox) in grid.block(f.cell[i], fstarts) {
-            let a = a.max(i + 1);
-            for j in a..e {
-                let dx = xi - ox - f.x[j];
-                let dz = zi - f.z[j];
-                let r2 = dx * dx + dz * dz;
-                if !(r2 < s2 && r2 > 0.0) {
-                    continue;
-                }
-                let sj = state(f, inv_rho, kf, tau, j);
-                let (sa, sb) = pair::<K, EXTRA>(k, c, &si, &sj, dx, dz, r2);
-                add(&mut acc, with_extra.then_some(&mut acc_ex), &sa);
-                let jl = j - lo;
-                add(
-                    &mut core[jl],
-                    if EXTRA { extra.get_mut(jl) } else { None },
-                    &sb,
-                );
+        for (nc, &(r, fac)) in nb.near[..n].iter().zip(&nb.rf[..n]) {
+            let j = nc.j;
+            let tb = if c.sps { &tau[j] } else { &NO_TAU };
+            let (sa, sb) = pair::<K, EXTRA>(k, c, &si, &st[j], ta, tb, nc.dx, nc.dz, nc.r2, r, fac);
+            core[j - lo].merge(&sb.core);
+            acc.merge(&sa.core);
+            if EXTRA {
+                acc_ex.merge(&sa.ex);
+                extra[j - lo].merge(&sb.ex);
             }
         }
         let il = i - lo;
-        add(
-            &mut core[il],
-            if EXTRA { extra.get_mut(il) } else { None },
-            &Side {
-                core: acc,
-                ex: acc_ex,
-            },
-        );
+        core[il].merge(&acc);
+        if EXTRA {
+            extra[il].merge(&acc_ex);
+        }
     }
 }
 
@@ -362,8 +415,7 @@ pub fn all_pairs<K: Kernel>(
     if needs_extra(c) {
         extra.resize(n, PairExtra::default());
     }
-    let kf = fourtakas_factors(c, f);
-    let inv_rho: Vec<f64> = f.rho.iter().map(|r| 1.0 / r).collect();
+    let st = states(c, f);
     let ns = strips(grid);
     for phase in 0..2 {
         // the write ranges of this phase's strips are disjoint: split the arrays along them
@@ -390,9 +442,9 @@ pub fn all_pairs<K: Kernel>(
         }
         let run = |(own, lo, cc, ee): ([usize; 2], usize, &mut [PairCore], &mut [PairExtra])| {
             if ee.is_empty() {
-                strip_pairs::<K, false>(k, c, grid, f, fstarts, tau, &inv_rho, &kf, own, lo, cc, ee)
+                strip_pairs::<K, false>(k, c, grid, &f.cell, fstarts, tau, &st, own, lo, cc, ee)
             } else {
-                strip_pairs::<K, true>(k, c, grid, f, fstarts, tau, &inv_rho, &kf, own, lo, cc, ee)
+                strip_pairs::<K, true>(k, c, grid, &f.cell, fstarts, tau, &st, own, lo, cc, ee)
             }
         };
         match pool {
@@ -420,10 +472,8 @@ mod tests {
         let n = f.len();
         let mut core = vec![PairCore::default(); n];
         let mut extra = vec![PairExtra::default(); n];
-        let kf = fourtakas_factors(c, f);
-        let inv_rho: Vec<f64> = f.rho.iter().map(|r| 1.0 / r).collect();
+        let st = states(c, f);
         for i in 0..n {
-            let si = state(f, &inv_rho, &kf, tau, i);
             for j in 0..n {
                 let mut dx = f.x[i] - f.x[j];
                 if grid.is_periodic_x() {
@@ -435,9 +485,22 @@ mod tests {
                 if i == j || !(r2 < c.support2 && r2 > 0.0) {
                     continue;
                 }
-                let sj = state(f, &inv_rho, &kf, tau, j);
-                let (sa, _) = pair::<K, true>(k, c, &si, &sj, dx, dz, r2);
-                add(&mut core[i], Some(&mut extra[i]), &sa);
+                let r = r2.sqrt();
+                let (sa, _) = pair::<K, true>(
+                    k,
+                    c,
+                    &st[i],
+                    &st[j],
+                    &tau[i],
+                    &tau[j],
+                    dx,
+                    dz,
+                    r2,
+                    r,
+                    k.grad_factor(r),
+                );
+                core[i].merge(&sa.core);
+                extra[i].merge(&sa.ex);
             }
         }
         (core, extra)
