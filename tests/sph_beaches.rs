@@ -291,6 +291,8 @@ fn issue_6_synolakis_profiles_and_runup() {
     // (sph::equations::pairs: the same scheme, its sums in another order), as this test:
     // 0.0138, 0.0264, 0.528 (-3.1 %), bed layer 0.98: the profiles to three digits, the
     // run-up 3.9 % up from rounding alone (1.0-1.1 % at d/25 and d/30, the convergence test).
+    // Session 14 (the pair pass's neighbours collected first, one division per pair): 0.0138,
+    // 0.0264, 0.529 (-2.9 %), bed layer 0.98.
     // The run-up settles on the lab's (within 0.526-0.556 d from d/20 to d/30); the t* = 20
     // RMS is the breaking front's lead, which grows with resolution and passes 0.03 d at d/25. On the
     // dynamic boundary's continuity walls (sessions 4-8) the swash rode 1.7 dp over the bed

@@ -5,6 +5,17 @@
 //! symmetric, density diffusion and the shifting sums carry `1/rho_b` or `1/rho_a`). The
 //! equations are those of [`super::rates`] (BRIEF eq. 8, 10, 11, 13; REFERENCES.md 5.4, 5.5).
 //!
+//! Per particle, the pairs' inputs are packed in one cache line (`State`); its neighbours
+//! after it in the block are first collected without a branch on the distance test (each
+//! candidate is written and kept by advancing the count), their square roots and kernel
+//! factors taken in a loop of their own, and only then are the pairs evaluated: the
+//! mispredicted distance tests and the square roots leave the pairs' dependency chain, and
+//! a pair needs one division (`1/((r^2 + eta^2)(rho_a + rho_b))`, from which both reciprocals
+//! follow). Measured on the 50k dam break, 1 thread, against the pass before (session 13):
+//! 1.19 and 1.23x with the two binaries run at once on the two cores, 1.15x best of 4
+//! alternating; 8 % fewer instructions (callgrind, 10k, 20 steps). Cells of half the support (a 5x5 block, 25 % fewer candidates)
+//! and the divisions moved into the collecting loop were tried and measured no faster.
+//!
 //! Determinism: the sorted particles are cut into strips of [`STRIP_ROWS`] cell rows. A strip
 //! writes to its own particles and to the first row of the next strip (a pair's second
 //! particle is at most one cell row above the first), so all even strips can run at once, then
