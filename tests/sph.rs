@@ -780,6 +780,26 @@ fn issue_5_cli_json_unknown_key_and_divergence() {
     }
     assert_eq!(j["particles"], 100);
     assert_eq!(j["steps"], 20);
+    // the symplectic step evaluates the rates twice (at the start and at the half step)
+    assert_eq!(j["evaluations"], 40);
+    // the predictor-corrector once (at the half step), after one evaluation to start
+    let o = util::run(&[
+        "sph",
+        "--case",
+        "dambreak",
+        "--set",
+        &dp,
+        "--set",
+        "integrator=predictor-corrector",
+        "--bench",
+        "--set",
+        "max_steps=20",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", util::stderr(&o));
+    let j = util::json(&o);
+    assert_eq!(j["steps"], 20);
+    assert_eq!(j["evaluations"], 21);
     let o = util::run(&["sph", "--case", "dambreak", "--set", "bogus_key=3"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(

@@ -139,6 +139,9 @@ pub fn run(args: SphArgs) -> Result<(), CliError> {
             summary.particle_steps_per_s.into(),
         );
         m.insert("t_s".into(), summary.t_s.into());
+        // what a step costs: particle-steps compare across integrators (and codes) only at
+        // the same number of rate evaluations per step
+        m.insert("evaluations".into(), case.world.evaluations.into());
         if let Some(c) = summary.cpu_s {
             m.insert("cpu_s".into(), c.into());
             if c > 0.0 {

@@ -80,6 +80,9 @@ pub struct SphWorld {
     pub pc_started: bool,
     /// The last step size, s.
     pub dt_s: f64,
+    /// Rate evaluations (neighbour passes) made by this process: the symplectic step makes
+    /// two, the predictor-corrector one (plus one to start). Not checkpointed.
+    pub evaluations: u64,
     pub(crate) fstarts: Vec<u32>,
     pub(crate) bstarts: Vec<u32>,
     sorter: CellSorter,
@@ -213,6 +216,7 @@ impl SphWorld {
             droplet_resets: 0,
             last: EvalSummary::default(),
             pc_started: false,
+            evaluations: 0,
             dt_s: 0.0,
             fstarts: Vec::new(),
             bstarts: Vec::new(),
@@ -327,6 +331,7 @@ impl SphWorld {
     /// Evaluate all rates at the current state: fluid accelerations and density rates (into
     /// `fluid.ax/az/drho`), boundary density rates (`bound.drho`). Returns the maxima and sums.
     pub fn eval(&mut self) -> EvalSummary {
+        self.evaluations += 1;
         match self.params.kernel {
             KernelKind::WendlandC2 => self.eval_k(&WendlandC2::with_h(self.consts.h)),
             KernelKind::CubicSpline => self.eval_k(&CubicSpline::with_h(self.consts.h)),
