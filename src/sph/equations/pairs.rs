@@ -13,7 +13,8 @@
 //! a pair needs one division (`1/((r^2 + eta^2)(rho_a + rho_b))`, from which both reciprocals
 //! follow). Measured on the 50k dam break, 1 thread, against the pass before (session 13):
 //! 1.19 and 1.23x with the two binaries run at once on the two cores, 1.15x best of 4
-//! alternating; 8 % fewer instructions (callgrind, 10k, 20 steps). Cells of half the support (a 5x5 block, 25 % fewer candidates)
+//! alternating, 1.27x best of 3 in a quiet window (1.42 against 1.12 M particle-steps/s);
+//! 8 % fewer instructions (callgrind, 10k, 20 steps). Cells of half the support (a 5x5 block, 25 % fewer candidates)
 //! and the divisions moved into the collecting loop were tried and measured no faster.
 //!
 //! Determinism: the sorted particles are cut into strips of [`STRIP_ROWS`] cell rows. A strip
