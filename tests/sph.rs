@@ -758,23 +758,23 @@ fn issue_5_every_option_runs() {
     }
 }
 
+/// `sph --case dambreak --bench --json` for 20 steps at `dp` with the `--set` pairs `extra`.
+fn dambreak_bench_json(dp: &str, extra: &[&str]) -> serde_json::Value {
+    let mut args = vec!["sph", "--case", "dambreak", "--set", dp, "--bench"];
+    for e in extra {
+        args.extend(["--set", e]);
+    }
+    args.extend(["--set", "max_steps=20", "--json"]);
+    let o = util::run(&args);
+    assert!(o.status.success(), "{}", util::stderr(&o));
+    util::json(&o)
+}
+
 #[test]
 fn issue_5_cli_json_unknown_key_and_divergence() {
     let a = 0.05715f64;
     let dp = format!("dp_m={}", a / 10.0);
-    let o = util::run(&[
-        "sph",
-        "--case",
-        "dambreak",
-        "--set",
-        &dp,
-        "--bench",
-        "--set",
-        "max_steps=20",
-        "--json",
-    ]);
-    assert!(o.status.success(), "{}", util::stderr(&o));
-    let j = util::json(&o);
+    let j = dambreak_bench_json(&dp, &[]);
     for k in ["particles", "steps", "wall_s", "particle_steps_per_s"] {
         assert!(j.get(k).is_some(), "missing {k}");
     }
@@ -783,21 +783,7 @@ fn issue_5_cli_json_unknown_key_and_divergence() {
     // the symplectic step evaluates the rates twice (at the start and at the half step)
     assert_eq!(j["evaluations"], 40);
     // the predictor-corrector once (at the half step), after one evaluation to start
-    let o = util::run(&[
-        "sph",
-        "--case",
-        "dambreak",
-        "--set",
-        &dp,
-        "--set",
-        "integrator=predictor-corrector",
-        "--bench",
-        "--set",
-        "max_steps=20",
-        "--json",
-    ]);
-    assert!(o.status.success(), "{}", util::stderr(&o));
-    let j = util::json(&o);
+    let j = dambreak_bench_json(&dp, &["integrator=predictor-corrector"]);
     assert_eq!(j["steps"], 20);
     assert_eq!(j["evaluations"], 21);
     let o = util::run(&["sph", "--case", "dambreak", "--set", "bogus_key=3"]);
