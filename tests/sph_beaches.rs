@@ -146,6 +146,44 @@ fn synolakis_starts_at_the_benchmark_crest_and_outputs_at_t_star_15_and_20() {
 }
 
 #[test]
+fn synolakis_benchmark_initial_state_is_the_nthmp_formula() {
+    // `initial = benchmark`: the benchmark's own initial state (REFERENCES.md section 6):
+    // eta = H sech^2(gamma (x - X1) / d), gamma = sqrt(3H/(4d)), u = sqrt(g/d) eta (shoreward
+    // here), crest at X1/d = 19.85 + arccosh(sqrt 20)/gamma = 24.4422 from the shoreline.
+    let d = 0.15;
+    let c = case("synolakis", &[("initial", "benchmark"), ("dp_m", "0.0075")]);
+    let p = c
+        .probe
+        .as_any()
+        .downcast_ref::<SynolakisProbe>()
+        .unwrap()
+        .clone();
+    let gamma = (3.0f64 * 0.3 / 4.0).sqrt();
+    let x1 = 19.85 + 20f64.sqrt().acosh() / gamma;
+    assert!((x1 - 24.4422).abs() < 1e-4, "{x1}");
+    let r = p.beach.tracker.row(&c.world);
+    let x1_lab = (p.beach.shore_x_m - r[col::CREST_X]) / d;
+    assert!((x1_lab - x1).abs() < 0.15, "{x1_lab} vs {x1}");
+    // every fluid particle moves with sqrt(g/d) eta(x), eta from the formula (to the
+    // float rounding of the two evaluations)
+    let f = &c.world.fluid;
+    let mut checked = 0;
+    for i in 0..f.len() {
+        let xl = (p.beach.shore_x_m - f.x[i]) / d;
+        let eta = 0.3 * d / (gamma * (xl - x1)).cosh().powi(2);
+        let u = (9.81f64 / d).sqrt() * eta;
+        assert!((f.u[i] - u).abs() < 1e-9, "x/d {xl}: u {} vs {u}", f.u[i]);
+        checked += (eta > 0.1 * d) as usize;
+    }
+    assert!(checked > 100, "{checked} particles under the crest");
+    // anything else is refused with the key's name
+    let Err(e) = build_case("synolakis", &[("initial".into(), "stokes".into())]) else {
+        panic!("a bad initial state must be refused");
+    };
+    assert!(e.to_string().contains("initial"), "{e}");
+}
+
+#[test]
 fn coarse_steep_beach_breaks_and_runs_up() {
     // h/dp = 8 on a 0.1 m deep, 1:10 beach, H/h = 0.4 started half a length from the toe: a
     // few thousand particles for about 2 s. Even this coarse, the wave must break (front

@@ -525,6 +525,17 @@ fn volume_surface_against_theory(phase: f64, lattice: &str) {
 /// test after this session's changes (2 threads, 789 s): passes, samples [0.9625, 1.0052],
 /// celerity -0.02 % (session 7: [0.9626, 1.0052]; the packing now runs in a world of its
 /// own, which changes the particles' order and so the last digits).
+///
+/// Session 15 (CLI runs of these settings but for the one changed, 1 thread): neither
+/// resolution nor kernel width closes H/h 0.4's 0.4 %. At 50 per depth (dp 6 mm, 16,650
+/// particles, 1,541 s CPU): samples [0.942, 1.010], per period down to 0.989, celerity
+/// -0.08 %; H/h 0.2 there [0.965, 1.010] (1,405 s), as at 40. At 40 per depth with h = 3 dp
+/// (915 s): [0.943, 1.015]. The crest-height pattern fixed in the material (one cycle per
+/// wavelength; amplitude of its first harmonic in x per period at H/h 0.4, 50 per depth:
+/// 0.3, 1.2, 1.9, 2.6, 2.9 % of the height; at h = 3 dp 1.4, 2.6, 3.4, 3.2, 2.5 %; at H/h
+/// 0.2 0.6-1.0 %, so about H^2) is the same to 0.5 % on the top-particle surface, and its
+/// phase moves 60 degrees over the four periods, 6 cm/s, the order of the wave's surface
+/// drift: it travels with the water, not with the lattice's spacing or the kernel.
 fn verify_channel(alpha: &str) {
     let s = channel_train(&[
         ("alpha", alpha),

@@ -16,6 +16,14 @@
 //! instead puts its front about one depth ahead of the measured profiles at t* = 15 and 20
 //! (at d/10: RMS 0.049 d and 0.048 d there, against 0.027 d and 0.032 d with this placement;
 //! the rule was chosen after seeing that lead). Time starts there as in the benchmark.
+//! `initial = benchmark` starts the benchmark's own state instead (the first-order wave at
+//! X1 with `u = sqrt(g/d) eta`, `w` from continuity, hydrostatic pressure), which other
+//! models' comparisons with these data start from. It is not a steady wave in the full
+//! equations (its velocity is ~14 % above the solitary wave's `c eta / (d + eta)` under the
+//! crest) and grows into a taller, faster one: measured at d/25 (session 15, 13,301
+//! particles, 747 s on 1 thread), crest 0.383 d at t* = 15 against the lab's 0.313 d (this
+//! case's default: 0.329 d at d/30), its front 0.5 d ahead of the default's, RMS 0.043 d and 0.052 d at t* = 15
+//! and 20, R/d 0.582 (+6.8 %), against 0.012, 0.034 and 0.556 with the default.
 //! Outputs fall every 0.5 sqrt(d/g) so that t* = 15 and 20 are on the schedule; the run
 //! lasts to t* = 50 (after the maximum run-up).
 //!
@@ -115,6 +123,17 @@
 //! and at t* = 20 its bore stands at x/d ~1.8 (0.20 d high), 1.2 d ahead of the lab's; its RMS
 //! against the lab is 0.072 d at t* = 15 and 0.061 d at t* = 20, two to five times the SPH's.
 //! The SPH front's lead (about a quarter of a depth) needs a dispersive reference (Boussinesq).
+//! What the finer runs change is the crest's height as the wave shoals (session 15, read
+//! from the frames of session 12's runs with the column-top surface of [`SynolakisProbe`]):
+//! at t* = 15 the crest is 0.302, 0.329, 0.331 d at d/15, d/30, d/35 against the lab's 0.313 d
+//! (x/d 8.38; the simulated crests at 8.34-8.58), and at t* = 19.5, just before the break,
+//! 0.324, 0.387, 0.393 d, where the lab's crest at t* = 20 is 0.318 d. The taller wave
+//! throws its jet earlier: at t* = 20 the d/30 surface at x/d 3.07 is the jet's, 0.36 d,
+//! where the lab's front face is at 0.11 d, and the simulated front (eta = 0.15 d) is only
+//! 0.07 d ahead of the lab's (x/d 3.02 against 3.09). The best t*-shift at d/30 (t* 19.5)
+//! still gives 0.033 d. So at d/15 the scheme's dissipation happens to hold the crest at the
+//! lab's height; converged, the inviscid single-phase wave overshoots it by ~5 % at t* = 15
+//! and ~20 % at breaking.
 //!
 //! The swash film on this bed keeps its density: the d/20 run's minimum over the whole run was
 //! 988.7 kg/m3 (session 10, before the droplet rule; the same RMS and run-up to four digits).
@@ -139,7 +158,7 @@ pub const COT_BETA: f64 = 19.85;
 /// The case's registration.
 pub(super) const SPEC: CaseSpec = CaseSpec {
     name: "synolakis",
-    keys: &["alpha", "depth_m", "lattice"],
+    keys: &["alpha", "depth_m", "lattice", "initial"],
     defaults,
     build,
 };
@@ -423,7 +442,17 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
             format!("H/d = {alpha} is above McCowan's limit 0.78 for a solitary wave"),
         ));
     }
-    let wave = SolitaryWave::new(alpha * d, d, SolitaryOrder::Third)
+    let order = match k.raw("initial") {
+        None | Some("third-order") => SolitaryOrder::Third,
+        Some("benchmark") => SolitaryOrder::First,
+        Some(other) => {
+            return Err(SphError::invalid(
+                "initial",
+                format!("expected third-order or benchmark, got {other:?}"),
+            ));
+        }
+    };
+    let wave = SolitaryWave::new(alpha * d, d, order)
         .map_err(|e| SphError::invalid("alpha", e.to_string()))?;
     let l_wave = wave.half_length_m();
     let crest_x = 1.2 * l_wave;
