@@ -6,7 +6,7 @@
 //! - [`Backend::Pure`]: the pure-Rust crates `netcdf-reader` / `netcdf-writer`. Always built;
 //!   needs no system library. Reads CDF-1/2/5 classic and NetCDF-4 (HDF5) files; writes
 //!   classic (CDF-1, or CDF-2 when the file needs 64-bit offsets) or NetCDF-4.
-//! - [`Backend::C`] (cargo feature `netcdf-c`): the georust `netcdf` crate, a binding to the
+//! - `Backend::C` (cargo feature `netcdf-c`): the georust `netcdf` crate, a binding to the
 //!   reference netCDF-C library (`apt-get install libnetcdf-dev`).
 //!
 //! [`Backend::default()`] is the C library when the feature is on and the pure-Rust crates

@@ -12,7 +12,7 @@
 //! particles sorted by cell), [`kernel`], [`equations`] (EOS, the fluid pairs evaluated once
 //! each in cell strips, then the per-particle boundary gather),
 //! [`integrator`], [`timestep`], [`boundary`] (moving walls), [`energy`], [`diagnostics`],
-//! [`cases`], [`vtk`], [`checkpoint`], [`run`] (the driver), [`SphWorld`].
+//! [`cases`], [`vtk`], [`checkpoint`], [`run`](mod@run) (the driver), [`SphWorld`].
 
 pub mod boundary;
 pub mod cases;

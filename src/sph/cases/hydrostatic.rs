@@ -167,7 +167,7 @@ pub(super) fn build(
 
 /// Largest |P - P_h(z)| / P_h(z) over fluid particles below the top three particle layers
 /// (z < eta - 3 dp), with `P_h` the exact still-water pressure of the compressible column
-/// ([`still_water_pressure`]; it is within 0.5 % of `rho0 g (eta - z)` in the default tank).
+/// (`still_water_pressure`; it is within 0.5 % of `rho0 g (eta - z)` in the default tank).
 pub fn pressure_error(w: &SphWorld, eta: f64) -> f64 {
     let eos = w.eos();
     let g = -w.params.gravity_m_s2[1];

@@ -52,7 +52,7 @@
 //! 3.07; Grilli et al. 1997, recalled: 2.76). The continuity walls stay the default here,
 //! the cheaper treatment that opens the lip at h/dp 20. (On the `profile` case's default
 //! site the two beds break alike, but the extrapolated bed's run failed later in the swash:
-//! [`super::profile_case`] docs.)
+//! `profile_case` docs.)
 //!
 //! Defaults: h = 0.3 m (the study's tank), alpha = 0.3, cot beta = 15 (the issue's
 //! verification beach), dp = h / 15, outputs every 0.04 s (about 3 spacings of crest travel);

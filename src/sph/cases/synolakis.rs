@@ -139,7 +139,7 @@
 //! 988.7 kg/m3 (session 10, before the droplet rule; the same RMS and run-up to four digits).
 //! Without friction, on the `profile` case's site, the extrapolated walls let droplets' density
 //! fall until one reached the equation of state's 700 kg/m3; the droplet rule fixed that
-//! ([`super::profile_case`] docs).
+//! (`profile_case` docs).
 
 use super::breaking::{WET_DP, col};
 use super::plane_beach::{BeachLayout, BeachProbe, beach_top_m, build_beach};
