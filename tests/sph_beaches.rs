@@ -21,12 +21,7 @@ fn beach_probe(c: &Case) -> BeachProbe {
     if let Some(p) = c.probe.as_any().downcast_ref::<BeachProbe>() {
         return p.clone();
     }
-    c.probe
-        .as_any()
-        .downcast_ref::<SynolakisProbe>()
-        .expect("a beach probe")
-        .beach
-        .clone()
+    synolakis_probe(c).beach
 }
 
 /// Run a case without output; its probe rows and breaking summary.
@@ -112,15 +107,18 @@ fn plane_beach_starts_with_the_wave_and_still_shoreline_it_was_built_with() {
     assert!(!s.broke);
 }
 
+fn synolakis_probe(c: &Case) -> SynolakisProbe {
+    c.probe
+        .as_any()
+        .downcast_ref::<SynolakisProbe>()
+        .expect("a Synolakis probe")
+        .clone()
+}
+
 #[test]
 fn synolakis_starts_at_the_benchmark_crest_and_outputs_at_t_star_15_and_20() {
     let c = case("synolakis", &[]);
-    let p = c
-        .probe
-        .as_any()
-        .downcast_ref::<SynolakisProbe>()
-        .unwrap()
-        .clone();
+    let p = synolakis_probe(&c);
     let d = 0.15;
     let ts = (d / 9.81f64).sqrt();
     assert!((p.t_scale_s / ts - 1.0).abs() < 1e-3);
@@ -152,12 +150,7 @@ fn synolakis_benchmark_initial_state_is_the_nthmp_formula() {
     // here), crest at X1/d = 19.85 + arccosh(sqrt 20)/gamma = 24.4422 from the shoreline.
     let d = 0.15;
     let c = case("synolakis", &[("initial", "benchmark"), ("dp_m", "0.0075")]);
-    let p = c
-        .probe
-        .as_any()
-        .downcast_ref::<SynolakisProbe>()
-        .unwrap()
-        .clone();
+    let p = synolakis_probe(&c);
     let gamma = (3.0f64 * 0.3 / 4.0).sqrt();
     let x1 = 19.85 + 20f64.sqrt().acosh() / gamma;
     assert!((x1 - 24.4422).abs() < 1e-4, "{x1}");
