@@ -535,7 +535,10 @@ fn volume_surface_against_theory(phase: f64, lattice: &str) {
 /// 0.3, 1.2, 1.9, 2.6, 2.9 % of the height; at h = 3 dp 1.4, 2.6, 3.4, 3.2, 2.5 %; at H/h
 /// 0.2 0.6-1.0 %, so about H^2) is the same to 0.5 % on the top-particle surface, and its
 /// phase moves 60 degrees over the four periods, 6 cm/s, the order of the wave's surface
-/// drift: it travels with the water, not with the lattice's spacing or the kernel.
+/// drift: it travels with the water, not with the lattice's spacing or the kernel. Without
+/// density diffusion (`delta = 0`, 40 per depth, 888 s) it is there from the first period
+/// (1.2, 2.4 %) and the train then falls apart (samples down to 0.70 by the fifth period):
+/// the diffusion is not its source.
 fn verify_channel(alpha: &str) {
     let s = channel_train(&[
         ("alpha", alpha),
