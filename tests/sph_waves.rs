@@ -538,7 +538,10 @@ fn volume_surface_against_theory(phase: f64, lattice: &str) {
 /// drift: it travels with the water, not with the lattice's spacing or the kernel. Without
 /// density diffusion (`delta = 0`, 40 per depth, 888 s) it is there from the first period
 /// (1.2, 2.4 %) and the train then falls apart (samples down to 0.70 by the fifth period):
-/// the diffusion is not its source.
+/// the diffusion is not its source. Two wavelengths (21,320 particles, 1,618 s): both crests
+/// [0.940, 1.017] with the pattern's period L and the same phase in both halves (1st harmonic
+/// 0.6-0.7, 1.7-1.8, 2.7-2.8, 2.8-2.9, 2.9-3.1 % per period): each initial crest leaves the
+/// same anomaly, tied to the wave's phase, not to the channel's length or seam.
 fn verify_channel(alpha: &str) {
     let s = channel_train(&[
         ("alpha", alpha),
