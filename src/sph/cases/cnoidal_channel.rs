@@ -66,6 +66,14 @@
 //! 2.7 % with `shifting = 2`) and seemed to lower the decay: it was pumping the rows below the
 //! surface up into it (session 8, [`crate::sph::shifting`]); with the free-surface region (the
 //! default now) the run is the unshifted one's (decay, pattern, celerity).
+//! Session 15 (H/h 0.4, 50 per depth, h = 2.5 dp, read from the frames): the binned
+//! vorticity (2 cm cells) grows with the particle noise everywhere (rms 0.02 to 0.2 1/s at
+//! the surface, 0.006 to 0.14 1/s at depth over 7.7 s) and its one-per-wavelength part, ~0.1
+//! 1/s, could carry only a ~3 mm/s current; the pattern is rather in the water's volume: the
+//! period-mean level, once the mean wave shape is taken out at each crest, has a hump of one
+//! cycle per wavelength that grows to 1.3 mm (the crest is 76 mm) over five periods and
+//! drifts slowly, with the particles' net momentum zero throughout (tests/sph_waves.rs has
+//! the resolution, kernel-width, delta = 0 and two-wavelength runs).
 //!
 //! Analysis: [`super::cnoidal_tank::CnoidalProbe`] with the crests unwrapped across the seam;
 //! the window is `[T, T + periods T]` (the first period, the adjustment of the discrete
