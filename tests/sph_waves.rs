@@ -541,7 +541,9 @@ fn volume_surface_against_theory(phase: f64, lattice: &str) {
 /// the diffusion is not its source. Two wavelengths (21,320 particles, 1,618 s): both crests
 /// [0.940, 1.017] with the pattern's period L and the same phase in both halves (1st harmonic
 /// 0.6-0.7, 1.7-1.8, 2.7-2.8, 2.8-2.9, 2.9-3.1 % per period): each initial crest leaves the
-/// same anomaly, tied to the wave's phase, not to the channel's length or seam.
+/// same anomaly, tied to the wave's phase, not to the channel's length or seam. This H/h 0.2
+/// test re-run as the test on the session-14 pair pass (470 s on 2 threads): passes, samples
+/// [0.9622, 1.0056], per period down to 0.984, celerity -0.02 %.
 fn verify_channel(alpha: &str) {
     let s = channel_train(&[
         ("alpha", alpha),
