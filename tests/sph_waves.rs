@@ -614,3 +614,49 @@ fn issue_6_shifting_surface_region_keeps_the_water_from_swelling() {
         "region {region} against {none} J/m"
     );
 }
+
+#[test]
+fn issue_6_cnoidal_channel_streamline_lattice_builds_and_refuses_packing() {
+    // the steady wave's own lattice (src/sph/cases/streamline_lattice.rs), 10 per depth
+    let kv = [
+        ("alpha", "0.4"),
+        ("wavelengths", "2"),
+        ("dp_m", "0.03"),
+        ("lattice", "streamline"),
+    ];
+    let c = channel(&kv);
+    let f = &c.world.fluid;
+    // 10 streamlines of round(L / dp) = 67 particles each, per wavelength, to the rounding
+    // of each row's count (a particle either way)
+    assert!(
+        (f.len() as i64 - 2 * 10 * 67).abs() <= 20,
+        "{} particles",
+        f.len()
+    );
+    // the theory's zero mass flux on particles of equal area: each row's count is rounded
+    // (its particles' area off by up to 1/(2 * 67) = 0.75 %) and a row's mean u is at most
+    // ~0.1 m/s, so the mean is within ~1e-3 m/s of zero (measured -1.2e-4)
+    let mean_u = f.u.iter().sum::<f64>() / f.len() as f64;
+    eprintln!(
+        "streamline lattice: {} particles, mean u {mean_u} m/s",
+        f.len()
+    );
+    assert!(mean_u.abs() < 1e-3, "mean u {mean_u}");
+    // the two wavelengths are the same lattice shifted by L
+    let mut a: Vec<(f64, f64)> = (0..f.len()).map(|i| (f.x[i], f.z[i])).collect();
+    a.sort_by(|p, q| p.0.total_cmp(&q.0).then(p.1.total_cmp(&q.1)));
+    let half = a.len() / 2;
+    assert_eq!(a.len() % 2, 0);
+    for i in 0..half {
+        assert!(
+            (a[i].0 + 2.0 - a[i + half].0).abs() < 1e-9 && (a[i].1 - a[i + half].1).abs() < 1e-9,
+            "{:?} and {:?}",
+            a[i],
+            a[i + half]
+        );
+    }
+    let mut bad = kv.to_vec();
+    bad.push(("pack", "10"));
+    let e = build_case("cnoidal-channel", &sets(&bad)).unwrap_err();
+    assert!(e.to_string().contains("pack"), "{e}");
+}

@@ -15,7 +15,9 @@
 //! ([`super::surface_fill`]), with its velocities and pressure; `lattice = still` (default)
 //! gives every column the still-water count `round(h / dp)` spread over its depth (the still
 //! lattice displaced by the wave, [`super::surface_fill::columns_counted`]), `lattice =
-//! square` counts from each column's own depth (square at t = 0; sessions 4 and 5). Measured
+//! square` counts from each column's own depth (square at t = 0; sessions 4 and 5), `lattice
+//! = streamline` lays the steady wave's material lattice ([`super::streamline_lattice`]; needs
+//! `pack = 0`; session 16, below). Measured
 //! at 40 per depth, H/h 0.2, inviscid (session 6): the crest-height pattern fixed in x that
 //! `square` leaves (+-2.5-3 % after the decay is removed, one cycle per wavelength, moving with
 //! `phase`) falls to +-1.5-1.9 %, the per-period decay from -3.5 % to -3.0 % over 5 periods,
@@ -74,6 +76,38 @@
 //! cycle per wavelength that grows to 1.3 mm (the crest is 76 mm) over five periods and
 //! drifts slowly, with the particles' net momentum zero throughout (tests/sph_waves.rs has
 //! the resolution, kernel-width, delta = 0 and two-wavelength runs).
+//! Session 16, the test's settings (40 per depth, h = 2.5 dp, `pack = 1000`, `pack_surface =
+//! band`, inviscid; samples of the first sample against its [0.946, 1.016]; the pattern's
+//! first harmonic per period): none of these moves it.
+//!
+//! | change | samples (min, max) | pattern per period, % |
+//! |---|---|---|
+//! | `delta = 0.05` | 0.948, 1.018 | 0.7, 1.7, 2.5, 2.4, 1.8 |
+//! | `delta = 0.2` | 0.941, 1.013 | 0.7, 1.8, 2.8, 3.1, 3.0 |
+//! | `mach = 0.2` (c0 halved) | 0.936, 1.010 | 0.6, 1.9, 2.3, 3.1, 2.8 |
+//! | `mach = 0.05` (c0 doubled) | 0.947, 1.019 | 0.7, 1.7, 2.7, 2.5, 2.2 |
+//! | `lattice = streamline`, no packing | 0.935, 1.020 | 1.3, 2.1, 3.1, 2.1, 2.0 |
+//!
+//! The Mach runs test a mechanism worth ruling out: with the mass `rho0 dp^2` on a lattice
+//! of area dp^2 and the density from the wave's pressure, the ratio of the water's density
+//! to the solver's `rho` is a material field `rho0 / rho(p(0))` that varies along x under the
+//! wave (first harmonic 0.8-2.9e-3 at Mach 0.1, from the top to the bed), a baroclinic
+//! torque of `g d(rho0/rho)/dx` ~ 0.03-0.09 1/s^2 that scales as 1/c0^2: a fourfold change
+//! either way leaves the pattern as it is. `lattice = streamline`
+//! ([`super::streamline_lattice`]) lays the steady wave's own material lattice (particles on
+//! its streamlines, evenly spaced in travel time), so that no material column starts
+//! undeformed at its own phase: the pattern stays, the hump too (0.7, 1.4, 2.0 mm in periods
+//! 1-3). What the frames do show tied to the initial crest is the surface layer: on the
+//! packed lattice the top 1.5 dp under the crest starts at a mean nearest-neighbour distance of
+//! 0.77 dp (0.95-1.02 dp elsewhere: the band's packing squeezes the convex crest), and by
+//! 0.25 s 15-18 % of the top 3 dp of the water that started within L/8 of the crest has a
+//! neighbour closer than dp/2, none elsewhere; by 2.5 s 25-64 % there against 4-15 %
+//! elsewhere, and by the end 25-28 % of all the top 3 dp (0.4 % below it) in every run
+//! above (the streamline lattice's clusters also form first in the initial crest's water,
+//! later). Pressures there stay positive (under 4 % of the top 3 dp below zero, none under
+//! -100 Pa, in the frames read at 0.25, 1 and 5 s), so this is not the tensile instability
+//! of negative pressure. Whether that clustered surface layer is what the crest rides over is the
+//! next question.
 //!
 //! Analysis: [`super::cnoidal_tank::CnoidalProbe`] with the crests unwrapped across the seam;
 //! the window is `[T, T + periods T]` (the first period, the adjustment of the discrete
@@ -81,6 +115,7 @@
 //! (`crest.csv`, `crests.csv`, `crest_tracks.csv`), plus `channel_length_m`.
 
 use super::cnoidal_tank::{CnoidalProbe, Generation, reference_wave};
+use super::streamline_lattice::streamline_lattice;
 use super::surface_fill::{Lattice, ghost_layer, lattice_columns, push_columns};
 use super::{
     Built, CaseKeys, CaseSpec, add_wall_line, finish_ids, hydrostatic_density, sound_speed,
@@ -157,14 +192,40 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
     let x0 = phase * wl;
     let surface = |x: f64| depth + wave.eta(x - x0, 0.0);
     // the initial lattice (module docs)
-    let lattice = Lattice::from_keys(k, Lattice::Still)?;
-    let mut fluid = ParticleSet::default();
-    let cols = lattice_columns(lattice, 0.0, length, dp, |_| 0.0, surface, depth);
-    push_columns(&mut fluid, &cols, |x, z| {
+    let state = |x: f64, z: f64| {
         let (u, w) = wave.velocity(x - x0, z - depth, 0.0);
         let p = rho0 * wave.pressure_over_density(x - x0, z - depth, 0.0);
         (u, w, eos.density(p.max(0.0)))
-    });
+    };
+    let streamline = k.raw("lattice").map(str::trim) == Some("streamline");
+    let mut fluid = ParticleSet::default();
+    let cols = if streamline {
+        // the steady wave's own lattice ([`super::streamline_lattice`]), one wavelength
+        // repeated
+        let one = streamline_lattice(&wave, depth, wl, dp)?;
+        for m in 0..n_wl as usize {
+            for &(x, z) in &one {
+                let x = (x + m as f64 * wl + x0).rem_euclid(length);
+                let (u, w, rho) = state(x, z);
+                let id = fluid.len() as u32;
+                fluid.push_fluid(id, x, z, u, w, rho);
+            }
+        }
+        Vec::new()
+    } else {
+        let lattice = Lattice::from_keys(k, Lattice::Still).map_err(|_| {
+            SphError::invalid(
+                "lattice",
+                format!(
+                    "expected square, still or streamline, got {:?}",
+                    k.raw("lattice").unwrap_or_default()
+                ),
+            )
+        })?;
+        let cols = lattice_columns(lattice, 0.0, length, dp, |_| 0.0, surface, depth);
+        push_columns(&mut fluid, &cols, state);
+        cols
+    };
     let nl = wall_layers(&params);
     let ext = nl as f64 * dp;
     let rho_w = |x: f64, z: f64| {
@@ -208,6 +269,12 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
             ));
         }
     };
+    if streamline && pack > 0.0 {
+        return Err(SphError::invalid(
+            "pack",
+            "packing would undo the streamline lattice (lattice = streamline needs pack = 0)",
+        ));
+    }
     let mut packing_params = params.clone();
     let mut w = SphWorld::new(params, fluid, bound.clone(), dom, c0, Vec::new())?
         .with_periodic_x(0.0, length)?;

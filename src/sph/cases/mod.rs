@@ -10,6 +10,7 @@ mod hydrostatic;
 mod profile_case;
 mod seiche;
 mod solitary_tank;
+pub mod streamline_lattice;
 pub mod surface_fill;
 // issue 6, h-cnoidal: piston wavemaker and the cnoidal-tank case
 
