@@ -87,6 +87,8 @@
 //! | `mach = 0.2` (c0 halved) | 0.936, 1.010 | 0.6, 1.9, 2.3, 3.1, 2.8 |
 //! | `mach = 0.05` (c0 doubled) | 0.947, 1.019 | 0.7, 1.7, 2.7, 2.5, 2.2 |
 //! | `lattice = streamline`, no packing | 0.935, 1.020 | 1.3, 2.1, 3.1, 2.1, 2.0 |
+//! | `shifting = 2` (free-surface region) | 0.943, 1.014 | 0.7, 1.9, 2.9, 2.9, 3.0 |
+//! | `xsph = 0.5` | 0.930, 1.012 | 0.1, 0.4, 1.1, 1.2, 2.3 |
 //!
 //! The Mach runs test a mechanism worth ruling out: with the mass `rho0 dp^2` on a lattice
 //! of area dp^2 and the density from the wave's pressure, the ratio of the water's density
@@ -106,8 +108,12 @@
 //! above (the streamline lattice's clusters also form first in the initial crest's water,
 //! later). Pressures there stay positive (under 4 % of the top 3 dp below zero, none under
 //! -100 Pa, in the frames read at 0.25, 1 and 5 s), so this is not the tensile instability
-//! of negative pressure. Whether that clustered surface layer is what the crest rides over is the
-//! next question.
+//! of negative pressure. Nor is the clustering what the crest rides over: shifting keeps it
+//! to 2-14 % of the top 3 dp at 2.5 s and 2-23 % at 5 s and leaves the pattern as it is.
+//! XSPH (eps 0.5) is the one change that delays the pattern (0.1 % and 0.4 % in the first
+//! two periods, no decay until then; the hump 0.2-0.8 mm), but the height then decays by
+//! ~1 % a period and the pattern returns (2.3 % in the fifth), ending lower (0.930; celerity
+//! -0.2 %); its clustering is delayed alike (3-33 % at 2.5 s, 22-55 % at 7.7 s).
 //!
 //! Analysis: [`super::cnoidal_tank::CnoidalProbe`] with the crests unwrapped across the seam;
 //! the window is `[T, T + periods T]` (the first period, the adjustment of the discrete
