@@ -660,3 +660,96 @@ fn issue_6_cnoidal_channel_streamline_lattice_builds_and_refuses_packing() {
     let e = build_case("cnoidal-channel", &sets(&bad)).unwrap_err();
     assert!(e.to_string().contains("pack"), "{e}");
 }
+
+/// The initial state of the cnoidal channel in the discrete scheme: the SPH acceleration of
+/// every particle at t = 0 against the steady wave's Lagrangian acceleration `(u - c) grad u`
+/// (H/h 0.4), mean per depth band and per eighth of the wavelength. Measured (session 16,
+/// `still` lattice packed, 40 per depth, h = 2.5 dp; x / z in g): the top row (within 1 dp of
+/// the surface) -0.11 g in z under the crest and -0.24 g under the trough (the kernel's
+/// truncation: the theory's small pressure there does not hold the row up), +-0.04 g in x;
+/// the second row +0.04 to +0.09 g; the third -0.04 to +0.02 g; from 3 dp down -0.005 to
+/// -0.011 g everywhere. Setting the top 3 dp's pressures so that their vertical acceleration
+/// is the theory's (300 Jacobi passes, to 0.001 g) left the crest-height pattern as it was
+/// to 3 digits over two periods (0.71 and 1.77 % against 0.7 and 1.7 %), so that imbalance
+/// is not its seed (src/sph/cases/cnoidal_channel.rs). Here at 20 per depth on the laid
+/// lattice (fast; measured: from 3 dp down -0.014 to -0.020 g in z, under 0.003 g in x; the
+/// top row -0.135 g under the crest to -0.275 g under the trough): the rows from 3 dp down
+/// hold the theory's acceleration to 0.03 g in every bin (the interior's error halves from
+/// 20 to 40 per depth; a state with the pressure or velocity of the wrong phase would be off
+/// by up to the wave's own acceleration there, 0.19 g), and the top row is short of it by
+/// 0.1-0.4 g in z.
+#[test]
+fn issue_6_cnoidal_channel_initial_acceleration_is_the_steady_waves_below_the_surface() {
+    let kv = [
+        ("alpha", "0.4"),
+        ("wavelengths", "1"),
+        ("dp_m", "0.015"),
+        ("viscosity", "0"),
+        ("h_over_dp", "2.5"),
+    ];
+    let mut c = channel(&kv);
+    let wave = reference_wave(0.3, 0.4, 2.0).unwrap();
+    let cw = wave.celerity_m_s();
+    let w = &mut c.world;
+    w.eval();
+    let f = &w.fluid;
+    let (l, dp, g) = (2.0f64, 0.015f64, 9.81f64);
+    // the steady wave's Du/Dt = (u - c) u_x + w u_z (x from the crest; central differences)
+    let acc = |x: f64, z: f64| {
+        let e = 1e-5;
+        let (u, ww) = wave.velocity(x, z, 0.0);
+        let d = |dx: f64, dz: f64| {
+            let (a, b) = wave.velocity(x + dx, z + dz, 0.0);
+            let (c, d) = wave.velocity(x - dx, z - dz, 0.0);
+            ((a - c) / (2.0 * e), (b - d) / (2.0 * e))
+        };
+        let ((ux, wx), (uz, wz)) = (d(e, 0.0), d(0.0, e));
+        ((u - cw) * ux + ww * uz, (u - cw) * wx + ww * wz)
+    };
+    let nb = 8usize;
+    // depth below the surface in dp: [0, 1), [1, 3), [3, inf)
+    let bands = [0.0, 1.0, 3.0, 1e9];
+    let mut sum = vec![vec![(0.0, 0.0, 0usize); nb]; 3];
+    let mut a_max = 0.0f64;
+    for i in 0..f.len() {
+        let x = f.x[i].rem_euclid(l);
+        let z = f.z[i] - 0.3;
+        let depth = (wave.eta(x, 0.0) - z) / dp;
+        let Some(b) = (0..3).find(|&b| depth >= bands[b] && depth < bands[b + 1]) else {
+            continue;
+        };
+        // bins centred on the crest: bin 0 = [-L/16, L/16)
+        let k = (((x / l + 0.5 / nb as f64) * nb as f64).floor() as usize) % nb;
+        let (tx, tz) = acc(x, z);
+        if b == 2 {
+            a_max = a_max.max(tx.hypot(tz) / g);
+        }
+        let s = &mut sum[b][k];
+        s.0 += (f.ax[i] - tx) / g;
+        s.1 += (f.az[i] - tz) / g;
+        s.2 += 1;
+    }
+    let mean = |b: usize, k: usize| {
+        let s = sum[b][k];
+        (s.0 / s.2 as f64, s.1 / s.2 as f64)
+    };
+    for (b, name) in ["top row", "1-3 dp", "below 3 dp"].iter().enumerate() {
+        let row: Vec<String> = (0..nb)
+            .map(|k| format!("{:+.3}/{:+.3}", mean(b, k).0, mean(b, k).1))
+            .collect();
+        eprintln!(
+            "{name}: (a_sph - a_wave)/g, x/z, crest first: {}",
+            row.join(" ")
+        );
+    }
+    eprintln!("the wave's own acceleration below 3 dp: up to {a_max:.3} g");
+    for k in 0..nb {
+        let (ex, ez) = mean(2, k);
+        assert!(
+            ex.abs() < 0.03 && ez.abs() < 0.03,
+            "bin {k} below 3 dp: {ex}, {ez} g"
+        );
+        let (_, ez) = mean(0, k);
+        assert!((-0.4..=-0.1).contains(&ez), "bin {k}, top row: {ez} g");
+    }
+}

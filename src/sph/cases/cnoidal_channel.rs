@@ -113,7 +113,15 @@
 //! XSPH (eps 0.5) is the one change that delays the pattern (0.1 % and 0.4 % in the first
 //! two periods, no decay until then; the hump 0.2-0.8 mm), but the height then decays by
 //! ~1 % a period and the pattern returns (2.3 % in the fifth), ending lower (0.930; celerity
-//! -0.2 %); its clustering is delayed alike (3-33 % at 2.5 s, 22-55 % at 7.7 s).
+//! -0.2 %); its clustering is delayed alike (3-33 % at 2.5 s, 22-55 % at 7.7 s). Nor is it
+//! the initial state's surface imbalance: at t = 0 the top row's SPH acceleration is short
+//! of the steady wave's by 0.11 g (crest) to 0.24 g (trough) in z, the rows from 3 dp down
+//! hold it to 0.01 g (tests/sph_waves.rs,
+//! `issue_6_cnoidal_channel_initial_acceleration_is_the_steady_waves_below_the_surface`);
+//! setting the top 3 dp's pressures so that their acceleration is the theory's (300 Jacobi
+//! passes on `p -= rho0 dp / 2 (a_sph - a_wave)`, to 0.001 g; tried and not kept) left the
+//! pattern as it was to 3 digits over two periods (0.71, 1.77 %; on the streamline lattice
+//! 1.27, 2.06 % against 1.27, 2.07 %).
 //!
 //! Analysis: [`super::cnoidal_tank::CnoidalProbe`] with the crests unwrapped across the seam;
 //! the window is `[T, T + periods T]` (the first period, the adjustment of the discrete
