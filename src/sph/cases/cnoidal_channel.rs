@@ -89,6 +89,15 @@
 //! | `lattice = streamline`, no packing | 0.935, 1.020 | 1.3, 2.1, 3.1, 2.1, 2.0 |
 //! | `shifting = 2` (free-surface region) | 0.943, 1.014 | 0.7, 1.9, 2.9, 2.9, 3.0 |
 //! | `xsph = 0.5` | 0.930, 1.012 | 0.1, 0.4, 1.1, 1.2, 2.3 |
+//! | `kernel = cubic-spline` | (stopped at 5 s: 0.881) | 0.8, 1.4, 2.4, 2.3 |
+//! | `density_diffusion = molteni-colagrossi` | 0.967, 1.029 | 0.6, 1.5, 1.5, 0.6, 0.8 |
+//!
+//! The Molteni-Colagrossi row passes the band, and is not a fix: without the hydrostatic
+//! part taken out, the diffusion moves the water (the particles' gravitational energy falls
+//! by 28.3 J/m over the run, booked as dissipation, where the wave holds ~32 J/m and the
+//! Fourtakas run's changes by 1 J/m; the top particles end 4 mm higher than there, 2.4 mm above their
+//! start, and the surface layer's pressures at 100-120 Pa against 30-60 Pa), so the heights
+//! it keeps are those of a wave on a water column the scheme is rearranging.
 //!
 //! The Mach runs test a mechanism worth ruling out: with the mass `rho0 dp^2` on a lattice
 //! of area dp^2 and the density from the wave's pressure, the ratio of the water's density
