@@ -95,9 +95,9 @@
 //! The Molteni-Colagrossi row passes the band, and is not a fix: without the hydrostatic
 //! part taken out, the diffusion moves the water (the particles' gravitational energy falls
 //! by 28.3 J/m over the run, booked as dissipation, where the wave holds ~32 J/m and the
-//! Fourtakas run's changes by 1 J/m; the top particles end 4 mm higher than there, 2.4 mm above their
-//! start, and the surface layer's pressures at 100-120 Pa against 30-60 Pa), so the heights
-//! it keeps are those of a wave on a water column the scheme is rearranging.
+//! Fourtakas run's changes by 1 J/m; the top particles end 4 mm higher than there, 2.4 mm
+//! above their start, and the surface layer's pressures at 100-120 Pa against 30-60 Pa), so
+//! the heights it keeps are those of a wave on a water column the scheme is rearranging.
 //!
 //! The Mach runs test a mechanism worth ruling out: with the mass `rho0 dp^2` on a lattice
 //! of area dp^2 and the density from the wave's pressure, the ratio of the water's density
