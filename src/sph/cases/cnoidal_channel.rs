@@ -98,6 +98,11 @@
 //! Fourtakas run's changes by 1 J/m; the top particles end 4 mm higher than there, 2.4 mm
 //! above their start, and the surface layer's pressures at 100-120 Pa against 30-60 Pa), so
 //! the heights it keeps are those of a wave on a water column the scheme is rearranging.
+//! The same with the hydrostatic reference dropped only where a particle's pressure is under
+//! `rho0 g 2h` (Fourtakas below; tried and not kept): samples [0.951, 1.019], celerity +0.16
+//! %, per period 0.991, the gravitational energy +1.7 J/m, and the top particles 8.4 mm (a
+//! spacing) above their start with the surface layer at 106-144 Pa: the surface layer
+//! swells instead. Both say the lever is the pressure that holds the top rows up.
 //!
 //! The Mach runs test a mechanism worth ruling out: with the mass `rho0 dp^2` on a lattice
 //! of area dp^2 and the density from the wave's pressure, the ratio of the water's density
