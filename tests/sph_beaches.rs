@@ -3,6 +3,7 @@
 //! the issue's verification runs are `#[ignore]`
 //! (`cargo test --release --test integration -- --ignored sph_beaches`).
 
+use surfbreak::sph::cases::ProfileProbe;
 use surfbreak::sph::cases::breaking::{BreakingSummary, col};
 use surfbreak::sph::cases::plane_beach::BeachProbe;
 use surfbreak::sph::cases::synolakis::{SynolakisProbe, lab_runup_over_d};
@@ -105,6 +106,75 @@ fn plane_beach_starts_with_the_wave_and_still_shoreline_it_was_built_with() {
     let s = p.tracker.summary(&[r]);
     assert_eq!(s.s0_breaker_type, Some("plunging"));
     assert!(!s.broke);
+}
+
+/// The message of a plane-beach build that must fail.
+fn refused(kv: &[(String, String)]) -> String {
+    match build_case("plane-beach", kv) {
+        Ok(_) => panic!("{kv:?} was accepted"),
+        Err(e) => e.to_string(),
+    }
+}
+
+fn profile_probe(c: &Case) -> ProfileProbe {
+    c.probe
+        .as_any()
+        .downcast_ref::<ProfileProbe>()
+        .expect("a train's probe")
+        .clone()
+}
+
+#[test]
+fn plane_beach_train_starts_at_the_toe_on_the_beach_it_was_built_with() {
+    // wave = cnoidal: H = 0.3 h at the toe, T = 2.5 s, the profile case's set-up on the plane
+    // beach: the start at the toe's depth, a flat half wavelength with the piston, dp = H / 10
+    let c = case("plane-beach", &[("wave", "cnoidal")]);
+    let p = profile_probe(&c);
+    let s = &p.setup;
+    assert_eq!(s.start_depth_m, 0.3);
+    assert!((s.start_height_m - 0.09).abs() < 1e-12, "{s:?}");
+    assert_eq!(s.period_s, 2.5);
+    assert!((c.world.params.dp_m - 0.009).abs() < 1e-12);
+    assert!((s.flat_length_m - 0.5 * s.wavelength_m).abs() < 1e-12);
+    // the bed: flat to the toe, then 1:15 (still shoreline 4.5 m past the toe)
+    let t = &p.tracker;
+    let toe = s.flat_length_m;
+    for (dx, z) in [(-1.0, -0.3), (1.5, -0.2), (4.5, 0.0), (5.0, 1.0 / 30.0)] {
+        assert!((t.bed_at(toe + dx) - z).abs() < 1e-9, "bed at toe + {dx}");
+    }
+    // the Iribarren number on the beach's own slope: (1/15) / sqrt(H / L0), L0 = g T^2/(2 pi)
+    let r = t.reference.unwrap();
+    assert!((r.slope - 1.0 / 15.0).abs() < 1e-12, "{r:?}");
+    let l0 = 9.81 * 2.5f64.powi(2) / (2.0 * std::f64::consts::PI);
+    let xi = t.summary(&[]).iribarren.unwrap();
+    assert!(
+        (xi - (1.0 / 15.0) / (0.09 / l0).sqrt()).abs() < 1e-3,
+        "xi {xi}"
+    );
+    // the stream-function wavelength at 0.3 m for T = 2.5 s, H 0.09 m: longer than the
+    // linear one (4.15 m, L = T sqrt(g tanh(kh) / k)) by the amplitude dispersion, shorter
+    // than sqrt(g (h + H)) T = 4.89 m
+    assert!(s.wavelength_m > 4.15 && s.wavelength_m < 4.89, "{s:?}");
+    // keys of the other wave are refused by name
+    for (kv, key) in [
+        (("toe_distance_m", "1.0"), "toe_distance_m"),
+        (("lattice", "square"), "lattice"),
+    ] {
+        let kv: Vec<(String, String)> = [("wave", "cnoidal"), kv]
+            .iter()
+            .map(|(k, v)| (k.to_string(), v.to_string()))
+            .collect();
+        let e = refused(&kv);
+        assert!(e.contains(key), "{e}");
+    }
+    for key in ["period_s", "particles_per_height", "crest"] {
+        let kv = vec![(key.to_string(), "2".to_string())];
+        let e = refused(&kv);
+        assert!(e.contains(key), "{e}");
+    }
+    let kv = vec![("wave".to_string(), "stokes".to_string())];
+    let e = refused(&kv);
+    assert!(e.contains("wave"), "{e}");
 }
 
 fn synolakis_probe(c: &Case) -> SynolakisProbe {
@@ -298,6 +368,68 @@ fn issue_6_plane_beach_1_15_plunges_on_extrapolated_walls() {
     let hb = s.break_depth_m.unwrap();
     assert!(hb > 0.0, "{s:?}");
     let bl = s.bed_layer_ratio_max.unwrap();
+    assert!(bl <= 1.2, "bed layer ratio {bl}");
+}
+
+/// Run the 1:15 beach with a train (`wave = cnoidal`, H/h 0.3 at the toe, T 2.5 s) at
+/// `per_height` particles per height, outputs every 0.025 s (the lip opens and closes within
+/// ~0.1 s); its JSON scalars.
+fn train_beach_15(per_height: &str, threads: &str) -> serde_json::Map<String, serde_json::Value> {
+    let mut c = case(
+        "plane-beach",
+        &[
+            ("wave", "cnoidal"),
+            ("particles_per_height", per_height),
+            ("output_every_s", "0.025"),
+            ("threads", threads),
+        ],
+    );
+    let s = run(
+        &mut c,
+        &RunOptions {
+            out_dir: None,
+            progress: false,
+        },
+        None,
+    )
+    .expect("run");
+    let m = s.scalars;
+    eprintln!(
+        "train on 1:15, {per_height} per height: {}",
+        serde_json::Value::Object(m.clone())
+    );
+    // the analysed crest's break, inside its path's window
+    let p = profile_probe(&c);
+    let (a, b) = p.tracker.crest_range_at(num(&m, "break_t_s"));
+    assert!((a..=b).contains(&num(&m, "break_x_m")), "{a}..{b}");
+    m
+}
+
+fn num(m: &serde_json::Map<String, serde_json::Value>, k: &str) -> f64 {
+    m[k].as_f64().unwrap_or_else(|| panic!("{k} = {:?}", m[k]))
+}
+
+/// The issue's 1:15 beach at H/h 0.3 with a periodic train, the wave the breaker-index band
+/// belongs to (BRIEF eq. 5-7: `gamma_b = H_b/h_b`, 0.78 on a flat bed, `1.1 xi_b^(1/6)` or
+/// `1.2 xi_b^0.27` on a slope, with H_b crest to trough; a solitary wave has no trough and no
+/// L0, and breaks at ~3 times its depth on this slope: the two tests above). T = 2.5 s is the
+/// study's realistic train (13.3 s at 8.5 m) at Froude scale in the 0.3 m tank: xi_0 = 0.69,
+/// plunging by BRIEF's bands. Measured (session 17, CLI, 1 thread; 10 per height as this
+/// test): the second crest, the first interior one, plunges with an open lip at 8.03 s, x
+/// 5.08 m (2.91 m up the slope) over 0.106 m of still water, H_b 0.114 m crest to trough
+/// (zero-downcrossing: the crest and the trough behind it), H_b/h_b 1.07, where eq. 6a gives
+/// 1.02 and 6b 1.05 for its xi_b 0.62; the lip encloses air by 8.25 s; bed layer 0.96; 16,338
+/// particles, 1,050 s CPU.
+#[test]
+#[ignore = "slow: 16,300 particles over 9.6 s, about 12 minutes on 2 threads"]
+fn issue_6_plane_beach_1_15_train_plunges_in_the_breaker_index_band() {
+    let m = train_beach_15("10", "2");
+    assert_eq!(m["break_rule"], "overturning", "{m:?}");
+    assert_eq!(m["breaker_type"], "plunging", "{m:?}");
+    assert!(num(&m, "break_depth_m") > 0.0, "over water");
+    let gamma = num(&m, "break_index");
+    assert!((0.7..=1.3).contains(&gamma), "H_b/h_b = {gamma}");
+    let bl = num(&m, "bed_layer_ratio_max");
     assert!(bl <= 1.2, "bed layer ratio {bl}");
 }
 

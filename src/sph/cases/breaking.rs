@@ -328,6 +328,48 @@ impl BreakingTracker {
         })
     }
 
+    /// The lowest surface over `range_m` (m), above still water, m: the column tops on the
+    /// crest's one-spacing bins, each plus half a spacing as the crest's, through a running
+    /// median of five bins; `None` when no fluid point is in the range. Seaward of a train's crest, over a wavelength, it is the
+    /// trough behind it, so that the crest's height above it is the wave height H of a
+    /// periodic wave (BRIEF eq. 5-6: the breaker index of a train is H_b/h_b with H_b crest
+    /// to trough).
+    pub fn trough_height_m(
+        &self,
+        fluid: &[[f64; 2]],
+        range_m: (f64, f64),
+        dp_m: f64,
+    ) -> Option<f64> {
+        let (x0, x1) = range_m;
+        if x1.partial_cmp(&x0) != Some(std::cmp::Ordering::Greater) {
+            return None;
+        }
+        let n = (((x1 - x0) / dp_m).ceil().max(1.0)) as usize;
+        let mut top = vec![f64::NEG_INFINITY; n];
+        for p in fluid {
+            if p[0] < x0 || p[0] >= x1 {
+                continue;
+            }
+            let k = (((p[0] - x0) / dp_m) as usize).min(n - 1);
+            top[k] = top[k].max(p[1]);
+        }
+        // a running median over 5 occupied bins first: a bin whose top-row particle has
+        // drifted into its neighbour reads a spacing or more low (seen 3 dp low on a
+        // shoaling train at 8 per height), and one such bin must not be taken for the trough
+        let tops: Vec<f64> = top.into_iter().filter(|z| z.is_finite()).collect();
+        let median = |w: &[f64]| {
+            let mut v = w.to_vec();
+            v.sort_by(f64::total_cmp);
+            v[v.len() / 2]
+        };
+        let lowest = if tops.len() >= 5 {
+            tops.windows(5).map(median).reduce(f64::min)
+        } else {
+            tops.iter().copied().reduce(f64::min)
+        };
+        lowest.map(|z| z + 0.5 * dp_m - self.still_level_m)
+    }
+
     /// Shoreline x and run-up (m) of fluid points (see the module docs).
     pub fn shoreline(&self, fluid: &[[f64; 2]], dp_m: f64) -> (f64, f64) {
         let x0 = self.shore_start_x_m;
@@ -704,6 +746,42 @@ mod tests {
                 [x, t.bed_at(x) - 0.5 * DP]
             })
             .collect()
+    }
+
+    #[test]
+    fn trough_is_the_lowest_surface_behind_the_crest_to_half_a_spacing() {
+        // a train eta = 0.04 cos(2 pi x / 1.6) + 0.01 cos(4 pi x / 1.6) over the flat part:
+        // crests at x = 0 and 1.6 (eta 0.05), the trough at x = 0.8 (-0.04 + 0.01 = -0.03,
+        // the minimum since a >= 4 b); the lattice's top point is within DP under the
+        // surface and the measure adds DP/2, so it reads the trough to DP/2
+        let t = tracker();
+        let k = 2.0 * std::f64::consts::PI / 1.6;
+        let eta = |x: f64| 0.04 * (k * x).cos() + 0.01 * (2.0 * k * x).cos();
+        let pts = fill(&t, |x, z| z < 0.3 + eta(x));
+        let tr = t.trough_height_m(&pts, (0.0, 1.6), DP).unwrap();
+        assert!((tr + 0.03).abs() <= 0.5 * DP + 1e-9, "trough {tr}");
+        // one column's top three particles gone (a bin reading 3 DP low) does not move it
+        let holed: Vec<[f64; 2]> = pts
+            .iter()
+            .filter(|p| !((p[0] - 0.41).abs() < 0.5 * DP && p[1] > 0.3 + eta(p[0]) - 3.0 * DP))
+            .copied()
+            .collect();
+        assert!(holed.len() + 3 == pts.len());
+        let tr2 = t.trough_height_m(&holed, (0.0, 1.6), DP).unwrap();
+        assert!(
+            (tr2 + 0.03).abs() <= 0.5 * DP + 1e-9,
+            "trough {tr2} with a hole"
+        );
+        // the crest row's height over it is the wave height 0.08, to a spacing
+        let m = t
+            .measure_points_in((1.2, 2.0), &pts, &bed_points(&t), DP)
+            .unwrap();
+        assert!(
+            (m.crest_height_m - tr - 0.08).abs() <= DP,
+            "{m:?}, trough {tr}"
+        );
+        assert!(t.trough_height_m(&pts, (8.0, 9.0), DP).is_none());
+        assert!(t.trough_height_m(&pts, (1.0, 1.0), DP).is_none());
     }
 
     fn rows_of(t: &BreakingTracker, frames: &[(f64, Vec<[f64; 2]>)]) -> Vec<Vec<f64>> {

@@ -58,8 +58,31 @@
 //! verification beach), dp = h / 15, outputs every 0.04 s (about 3 spacings of crest travel);
 //! the run lasts the crest's travel to the still shoreline at the offshore celerity times 1.3
 //! (the wave slows as it shoals) plus 10 sqrt(h / g) for the run-up.
+//!
+//! **A train: `wave = cnoidal`** (session 17). The breaker index the issue asks of this beach
+//! (0.7-1.3) is that of periodic waves (BRIEF eq. 5-7: McCowan's 0.78, and `1.1 xi_b^(1/6)`,
+//! `1.2 xi_b^0.27` with the Iribarren number of the wave height and the deep-water
+//! wavelength), which a solitary wave, with no trough and no L0, does not have: on 1:15 it
+//! breaks at ~3 times its depth (above). `wave = cnoidal` runs a stream-function train of H =
+//! alpha h at the toe and period `period_s` (default 2.5 s: the study's realistic train, 13.3 s
+//! at 8.5 m, at Froude scale in the 0.3 m tank) onto the same beach with the `profile` case's
+//! set-up ([`build_train_beach`]: Goring's piston half a wavelength before the toe, crest 2
+//! analysed, dp = H / `particles_per_height`, default 10, outputs every T/40 unless given),
+//! and reports the breaker index crest to trough (`break_index`; zero-downcrossing, the
+//! crest and the trough behind it) beside eq. 6a and 6b for the simulated H_b. Measured
+//! (CLI, 1 thread, outputs every 0.025 s; xi_0 = 0.69, plunging by BRIEF's bands; the break is
+//! the first output with an open lip over the analysed crest):
+//!
+//! | per height | particles | open lip: t, x | h_b | H_b | H_b/h_b | eq. 6a, 6b | bed layer | CPU |
+//! |---|---|---|---|---|---|---|---|---|
+//! | 8 | 10,456 | 8.08 s, 5.157 m | 0.100 m | 0.114 m | 1.14 | 1.01, 1.05 | 0.98 | 561 s |
+//! | 10 | 16,338 | 8.03 s, 5.075 m | 0.106 m | 0.114 m | 1.07 | 1.02, 1.05 | 0.96 | 1,050 s |
+//!
+//! The lip encloses air within 0.2 s (frames at 8.13 and 8.25 s: a jet thrown 0.2 m ahead of
+//! the face, touching down on the trough ahead).
 
 use super::breaking::{BREAKING_HEADER, BreakerReference, BreakingTracker};
+use super::profile_case::{ProfileLine, TrainInputs, build_train};
 use super::surface_fill::{Lattice, lattice_columns, push_columns};
 use super::{
     Built, CaseKeys, CaseProbe, CaseSpec, add_wall_line, domain_around, finish_ids,
@@ -73,10 +96,29 @@ use crate::waves::{SolitaryOrder, SolitaryWave, WaveKinematics};
 /// The case's registration.
 pub(super) const SPEC: CaseSpec = CaseSpec {
     name: "plane-beach",
-    keys: &["depth_m", "alpha", "slope", "toe_distance_m", "lattice"],
-    defaults,
+    keys: &[
+        "depth_m",
+        "alpha",
+        "slope",
+        "toe_distance_m",
+        "lattice",
+        "wave",
+        "period_s",
+        "particles_per_height",
+        "crest",
+    ],
+    defaults: plane_defaults,
     build,
 };
+
+/// The case's own defaults: the beach cases' solver, with the spacing and output interval
+/// left to the wave (`build`: 0.02 m and 0.04 s for the solitary wave, the train's own for
+/// `wave = cnoidal`).
+fn plane_defaults(p: &mut SphParams) {
+    defaults(p);
+    p.dp_m = 0.0;
+    p.output_every_s = 0.0;
+}
 
 /// Solver defaults of the beach cases.
 pub(super) fn defaults(p: &mut SphParams) {
@@ -316,6 +358,31 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
             format!("expected cot(beta) between 2 and 200 (BRIEF: 7.5 to 30), got {cot}"),
         ));
     }
+    match k.raw("wave").map(str::trim).unwrap_or("solitary") {
+        "solitary" => {}
+        "cnoidal" => return build_train_beach(params, k, depth, alpha, cot),
+        other => {
+            return Err(SphError::invalid(
+                "wave",
+                format!("expected solitary or cnoidal, got {other:?}"),
+            ));
+        }
+    }
+    for key in ["period_s", "particles_per_height", "crest"] {
+        if k.raw(key).is_some() {
+            return Err(SphError::invalid(
+                key,
+                "applies to a train (wave = cnoidal), not to the solitary wave",
+            ));
+        }
+    }
+    let mut params = params;
+    if params.dp_m <= 0.0 {
+        params.dp_m = 0.02;
+    }
+    if params.output_every_s <= 0.0 {
+        params.output_every_s = 0.04;
+    }
     let wave = SolitaryWave::new(alpha * depth, depth, SolitaryOrder::Third)
         .map_err(|e| SphError::invalid("alpha", e.to_string()))?;
     let half = wave.half_length_m();
@@ -329,7 +396,6 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
         top_above_m: beach_top_m(depth, alpha, cot),
         lattice: Lattice::from_keys(k, Lattice::Still)?,
     };
-    let mut params = params;
     let g = -params.gravity_m_s2[1];
     if params.t_end_s <= 0.0 {
         params.t_end_s = beach_t_end(&lay, &wave, g);
@@ -344,4 +410,47 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
         shore_x_m: lay.shore_x_m(),
     };
     Ok((w, Box::new(probe)))
+}
+
+/// `wave = cnoidal`: a periodic train of H = alpha h at the toe, period `period_s` (default
+/// 2.5 s, the study's realistic train, T = 13.3 s at 8.5 m, at Froude scale in the 0.3 m
+/// tank: 13.3 sqrt(0.3 / 8.5) = 2.50 s), run onto the beach by the `profile` case's set-up
+/// ([`super::profile_case::build_train`]: a flat half wavelength at the toe's depth with
+/// Goring's piston at its seaward end, crest `crest` (default 2, the first interior one)
+/// analysed, `dp = H / particles_per_height`, default 10, unless `dp_m` is given), on a
+/// bed that is the plane beach from the toe up. The breaker index of a train is H_b / h_b
+/// with H_b crest to trough (BRIEF eq. 5-6; the profile probe's `break_index`).
+fn build_train_beach(
+    params: SphParams,
+    k: &CaseKeys,
+    depth: f64,
+    alpha: f64,
+    cot: f64,
+) -> Result<Built, SphError> {
+    for key in ["toe_distance_m", "lattice"] {
+        if k.raw(key).is_some() {
+            return Err(SphError::invalid(
+                key,
+                "applies to the solitary wave; a train (wave = cnoidal) starts on its \
+                 piston half a wavelength before the toe",
+            ));
+        }
+    }
+    // the beach from the toe to well above the train's run-up (the set-up crops it at 1.5
+    // times the height over still water)
+    let top = depth + 3.0 * alpha * depth;
+    let prof = ProfileLine {
+        s_m: vec![0.0, (depth + top) * cot],
+        depth_m: vec![depth, -top],
+    };
+    let train = TrainInputs {
+        height_m: alpha * depth,
+        period_s: k.positive("period_s", 2.5)?,
+        seaward_depth_m: depth,
+        particles_per_height: k.positive("particles_per_height", 10.0)?,
+        start_ratio: None,
+        crest: k.positive("crest", 2.0)?.round().max(1.0) as u32,
+        runup_rise_m: None,
+    };
+    build_train(params, &prof, &format!("plane beach 1:{cot}"), &train)
 }

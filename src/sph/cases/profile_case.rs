@@ -35,6 +35,18 @@
 //!
 //! The JSON `setup` object reports every choice and why.
 //!
+//! **Breaker index.** `break_height_over_depth` is the crest's elevation over still water
+//! at the break over the still depth there (the H_b/h_b of the numbers below, sessions
+//! 5-12); `break_index` (session 17) takes H_b crest to trough, as the breaker indices of
+//! BRIEF eq. 5-6 do: `crest.csv` carries the trough behind the crest (the lowest surface
+//! within three quarters of the start wavelength seaward of it, through a running median of
+//! five one-spacing columns) and the wave height over it (zero-downcrossing: a crest and
+//! the trough that follows it past a fixed point). Beside it, `breaker_index_eq6a` and
+//! `_eq6b` are those formulas' indices for the simulated H_b and the slope at the predicted
+//! break (the slope over 10 m either side of it, or over what the profile holds on a short
+//! laboratory beach). The `plane-beach` case's `wave = cnoidal` runs this set-up on a plane
+//! beach ([`super::plane_beach`]).
+//!
 //! **The bed.** Continuity walls (the dynamic boundary's; the plane beach's default). With the
 //! realistic train (H 2.1 m, T 13.3 s at 8.5 m, 10 per height, the ignored
 //! `issue_6_profile_realistic_train_plunges_on_the_default_site`'s settings; session 10,
@@ -55,7 +67,7 @@
 //! 1,846 s CPU on 2 threads). The case keeps the continuity walls: both beds break alike here,
 //! and the resolution study was made on them.
 
-use super::breaking::{BREAKING_HEADER, BreakerReference, BreakingTracker, CrestPath, col};
+use super::breaking::{BreakerReference, BreakingTracker, CrestPath, col};
 use super::surface_fill::fill_under_surface;
 use super::wavemaker::{Piston, PistonDrive, PistonWall};
 use super::{
@@ -66,6 +78,7 @@ use crate::io::table::Table;
 use crate::sph::world::Container;
 use crate::sph::{BoundaryMotion, ParticleSet, SphError, SphParams, SphWorld, Tait};
 use crate::surface::SurfaceParams;
+use crate::waves::breaking::BreakerIndex;
 use crate::waves::streamfunction::WaveLength;
 use crate::waves::{
     MeanCurrent, StreamFunctionParams, StreamFunctionWave, WaveKinematics, linear_wave,
@@ -207,6 +220,11 @@ fn shoaling(t: f64, d0: f64, d: f64) -> Result<f64, SphError> {
     Ok((a.group_velocity_m_s / b.group_velocity_m_s).sqrt())
 }
 
+/// The profile case's `crest.csv` header: [`super::breaking::BREAKING_HEADER`], then the trough behind the
+/// crest ([`BreakingTracker::trough_height_m`] over `trough_back_m` seaward of it) and the
+/// crest's height over it, the train's wave height H.
+pub const PROFILE_HEADER: &str = "t_s,crest_x_m,crest_height_m,crest_depth_m,front_slope,overturned,lip_length_m,cavity,shoreline_x_m,runup_m,bed_u_m_s,column_u_m_s,bed_layer_ratio,trough_height_m,wave_height_m";
+
 /// The probe of the profile case: the breaking tracker of [`super::breaking`] over the
 /// profile; breaking is reported for the analysed crest (rows from the time it is generated).
 #[derive(Debug, Clone, PartialEq)]
@@ -217,6 +235,53 @@ pub struct ProfileProbe {
     pub tracker: BreakingTracker,
     /// Rows before this time belong to the crests ahead of the analysed one, s.
     pub analysis_start_s: f64,
+    /// The trough is searched this far seaward of the crest, m (three quarters of the start
+    /// wavelength: the wave shortens as it shoals, so this reaches past the trough, whose
+    /// lowest point is the one wanted, without reaching the next trough).
+    pub trough_back_m: f64,
+}
+
+/// Column of the wave height (crest over trough) in a [`PROFILE_HEADER`] row.
+pub const WAVE_HEIGHT_COL: usize = col::N + 1;
+
+impl ProfileProbe {
+    /// The train's breaker index from crest-to-trough heights (BRIEF eq. 5-6 take H_b crest to
+    /// trough): `break_wave_height_m` and `peak_wave_height_m` at the break and peak rows of
+    /// the summary, `break_index` = H_b / h_b at the break, and the slope formulas' indices
+    /// for that H_b (`breaker_index_eq6a`, `_eq6b`: `1.1 xi_b^(1/6)`, `1.2 xi_b^0.27`, with
+    /// `xi_b = s / sqrt(H_b / L0)`, s the reference slope at the predicted break). Nulls
+    /// where not defined.
+    fn wave_height_scalars(&self, rows: &[Vec<f64>]) -> Vec<(String, serde_json::Value)> {
+        let s = self.tracker.summary(rows);
+        let at = |t: Option<f64>| {
+            t.and_then(|t| rows.iter().find(|r| r[col::T] == t))
+                .and_then(|r| r.get(WAVE_HEIGHT_COL).copied())
+                .filter(|h| h.is_finite())
+        };
+        let hb = at(s.break_t_s);
+        let index = hb
+            .zip(s.break_depth_m)
+            .map(|(h, d)| h / d)
+            .filter(|x| x.is_finite());
+        let xi_b = hb
+            .zip(self.tracker.reference)
+            .and_then(|(h, r)| crate::waves::breaking::iribarren(r.slope, h, r.period_s).ok());
+        let num = |v: Option<f64>| v.map_or(serde_json::Value::Null, serde_json::Value::from);
+        vec![
+            ("break_wave_height_m".into(), num(hb)),
+            ("peak_wave_height_m".into(), num(at(s.peak_t_s))),
+            ("break_index".into(), num(index)),
+            ("iribarren_at_break".into(), num(xi_b)),
+            (
+                "breaker_index_eq6a".into(),
+                num(xi_b.map(|x| BreakerIndex::Eq6a.gamma(x))),
+            ),
+            (
+                "breaker_index_eq6b".into(),
+                num(xi_b.map(|x| BreakerIndex::Eq6b.gamma(x))),
+            ),
+        ]
+    }
 }
 
 impl CaseProbe for ProfileProbe {
@@ -225,11 +290,25 @@ impl CaseProbe for ProfileProbe {
     }
 
     fn diag_file(&self) -> Option<(&'static str, &'static str)> {
-        Some(("crest.csv", BREAKING_HEADER))
+        Some(("crest.csv", PROFILE_HEADER))
     }
 
     fn observe(&self, w: &SphWorld) -> Option<Vec<f64>> {
-        Some(self.tracker.row(w))
+        let mut r = self.tracker.row(w);
+        let cx = r[col::CREST_X];
+        let trough = if cx.is_finite() {
+            let f = &w.fluid;
+            let pts: Vec<[f64; 2]> = (0..f.len()).map(|i| [f.x[i], f.z[i]]).collect();
+            let x0 = (cx - self.trough_back_m).max(self.tracker.crest_range_m.0);
+            self.tracker
+                .trough_height_m(&pts, (x0, cx), w.params.dp_m)
+                .unwrap_or(f64::NAN)
+        } else {
+            f64::NAN
+        };
+        r.push(trough);
+        r.push(r[col::CREST_H] - trough);
+        Some(r)
     }
 
     fn scalars(
@@ -249,6 +328,9 @@ impl CaseProbe for ProfileProbe {
             m.insert("first_break_any_crest_x_m".into(), v.clone());
         }
         m.insert("analysis_start_s".into(), self.analysis_start_s.into());
+        for (k, v) in self.wave_height_scalars(&from) {
+            m.insert(k, v);
+        }
         if let Ok(v) = serde_json::to_value(&self.setup) {
             m.insert("setup".into(), v);
         }
@@ -259,12 +341,55 @@ impl CaseProbe for ProfileProbe {
 fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
     let path = std::path::PathBuf::from(k.required("profile")?);
     let prof = ProfileLine::read(&path)?;
-    let h0 = k.positive("height_m", 2.1)?;
-    let t = k.positive("period_s", 13.3)?;
-    let d0 = k.positive("seaward_depth_m", prof.depth_m[0])?;
-    let per_height = k.positive("particles_per_height", 10.0)?;
-    let ratio = k.positive("start_ratio", 0.4)?;
-    let crest_n = k.positive("crest", 2.0)?.round().max(1.0) as u32;
+    let train = TrainInputs {
+        height_m: k.positive("height_m", 2.1)?,
+        period_s: k.positive("period_s", 13.3)?,
+        seaward_depth_m: k.positive("seaward_depth_m", prof.depth_m[0])?,
+        particles_per_height: k.positive("particles_per_height", 10.0)?,
+        start_ratio: Some(k.positive("start_ratio", 0.4)?),
+        crest: k.positive("crest", 2.0)?.round().max(1.0) as u32,
+        runup_rise_m: match k.raw("runup_rise_m") {
+            Some(_) => Some(k.positive("runup_rise_m", 0.0)?),
+            None => None,
+        },
+    };
+    build_train(params, &prof, &path.display().to_string(), &train)
+}
+
+/// A wave train and how the set-up around it is chosen (the `profile` case's keys; module
+/// docs).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct TrainInputs {
+    /// Wave height H at the seaward depth, m.
+    pub height_m: f64,
+    /// Period T, s.
+    pub period_s: f64,
+    /// Seaward depth d0, m.
+    pub seaward_depth_m: f64,
+    /// Particles per start height (sets dp unless `dp_m` is given).
+    pub particles_per_height: f64,
+    /// Start where the shoaled H/d reaches this; `None`: start at d0 (still at least half a
+    /// local wavelength seaward of the predicted break).
+    pub start_ratio: Option<f64>,
+    /// The crest analysed (1 = the ramp crest).
+    pub crest: u32,
+    /// Beach top over still water, m (`None`: 1.5 times the start height).
+    pub runup_rise_m: Option<f64>,
+}
+
+/// The `profile` case's world and probe for `train` over `prof` (`source` names the profile
+/// in messages).
+pub(super) fn build_train(
+    params: SphParams,
+    prof: &ProfileLine,
+    source: &str,
+    train: &TrainInputs,
+) -> Result<Built, SphError> {
+    let h0 = train.height_m;
+    let t = train.period_s;
+    let d0 = train.seaward_depth_m;
+    let per_height = train.particles_per_height;
+    let crest_n = train.crest;
     if h0 / d0 >= 0.78 {
         return Err(SphError::invalid(
             "height_m",
@@ -282,13 +407,14 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
         .ok_or_else(|| {
             SphError::invalid(
                 "seaward_depth_m",
-                format!("the profile {} is nowhere {d0} m deep", path.display()),
+                format!("the profile {source} is nowhere {d0} m deep"),
             )
         })?;
     // shoal along the profile on a fine step
     let s_first = prof.s_m[i0];
     let s_last = *prof.s_m.last().unwrap_or(&s_first);
-    let ds = 0.25;
+    // 0.25 m on the site's profiles, a twentieth of the depth on a laboratory beach
+    let ds = 0.25f64.min(d0 / 20.0);
     let mut s_ratio = None;
     let mut s_break = None;
     let mut s = s_first;
@@ -298,7 +424,7 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
             break;
         }
         let hs = h0 * shoaling(t, d0, d.min(d0))?;
-        if s_ratio.is_none() && hs / d >= ratio {
+        if s_ratio.is_none() && train.start_ratio.is_none_or(|ratio| hs / d >= ratio) {
             s_ratio = Some(s);
         }
         if hs / d >= 0.78 {
@@ -309,18 +435,19 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
     }
     let d_break = s_break.map(|sb| prof.depth_at(sb));
     // start: where H/d reaches the ratio, but half a local wavelength seaward of the break
-    let (mut s_start, mut reason) = match s_ratio {
-        Some(sr) => (
+    let (mut s_start, mut reason) = match (s_ratio, train.start_ratio) {
+        (_, None) => (s_first, "the train starts at d0".to_string()),
+        (Some(sr), Some(ratio)) => (
             sr,
             format!("shoaled H/d reaches start_ratio = {ratio} (linear shoaling from d0)"),
         ),
-        None => (
+        (None, Some(ratio)) => (
             s_first,
             format!("shoaled H/d stays below start_ratio = {ratio}: start at d0"),
         ),
     };
     if let Some(sb) = s_break {
-        let db = prof.depth_at(sb).max(0.1);
+        let db = prof.depth_at(sb).max(0.05 * h0);
         let lb = linear_wave(t, db)
             .map_err(|e| SphError::invalid("period_s", e.to_string()))?
             .wavelength_m;
@@ -353,7 +480,7 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
     }
     let dp = params.dp_m;
     let g = -params.gravity_m_s2[1];
-    let rise = k.positive("runup_rise_m", 1.5 * h_s)?;
+    let rise = train.runup_rise_m.unwrap_or(1.5 * h_s);
     // shoreward end: bed `rise` above still water, or the profile's end
     let mut s_end = s_last;
     let mut s = s_start;
@@ -493,9 +620,12 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
     let slope_at_break = d_break
         .zip(s_break)
         .map(|(_, sb)| {
-            let a = prof.depth_at(sb - 10.0);
-            let b = prof.depth_at(sb + 10.0);
-            ((a - b) / 20.0).abs().max(1e-4)
+            // over 10 m either side (the site's profiles), or as far as the profile goes (a
+            // laboratory beach a few metres long)
+            let hw = 10.0f64.min(sb - s_first).min(s_last - sb).max(ds);
+            let a = prof.depth_at(sb - hw);
+            let b = prof.depth_at(sb + hw);
+            ((a - b) / (2.0 * hw)).abs().max(1e-4)
         })
         .unwrap_or(1.0 / 30.0);
     // the analysed crest nears the break a travel time after it leaves the piston: rows from
@@ -551,6 +681,22 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
             setup,
             tracker,
             analysis_start_s,
+            trough_back_m: 0.75 * wave.wavelength_m,
         }),
     ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_header_is_the_breaking_rows_then_trough_and_wave_height() {
+        let h = PROFILE_HEADER;
+        assert!(h.starts_with(super::super::breaking::BREAKING_HEADER));
+        let names: Vec<&str> = h.split(',').collect();
+        assert_eq!(names.len(), WAVE_HEIGHT_COL + 1);
+        assert_eq!(names[col::N], "trough_height_m");
+        assert_eq!(names[WAVE_HEIGHT_COL], "wave_height_m");
+    }
 }
