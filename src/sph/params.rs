@@ -73,6 +73,13 @@ pub enum DensityDiffusion {
     /// Fourtakas et al. (2019), hydrostatic part removed; boundary neighbours left out of the
     /// sum (DualSPHysics DDT=3). Default.
     Fourtakas,
+    /// Antuono et al. (2010), the delta-SPH of Antuono, Colagrossi, Marrone and Molteni: the
+    /// Molteni-Colagrossi term less the renormalised density gradients of the pair's two
+    /// particles, so that any linear density field (the hydrostatic one, and the wave's own
+    /// to first order) diffuses nowhere, at the free surface as inside (the renormalisation
+    /// corrects the kernel's truncation there); fluid neighbours only, as Fourtakas. Costs one
+    /// more neighbour pass per rate evaluation ([`crate::sph::equations::pairs`]).
+    Antuono,
 }
 
 /// All numerical parameters of an SPH run.
@@ -321,7 +328,11 @@ impl SphParams {
                     DensityDiffusion::None,
                     DensityDiffusion::MolteniColagrossi,
                     DensityDiffusion::Fourtakas,
-                ][choice(value, &["none", "molteni-colagrossi", "fourtakas"])?]
+                    DensityDiffusion::Antuono,
+                ][choice(
+                    value,
+                    &["none", "molteni-colagrossi", "fourtakas", "antuono"],
+                )?]
             }
             "delta" => self.delta = nonneg(value)?,
             "droplets" => self.droplet_floor = choice(value, &["continuity", "floor"])? == 1,

@@ -91,6 +91,18 @@
 //! | `xsph = 0.5` | 0.930, 1.012 | 0.1, 0.4, 1.1, 1.2, 2.3 |
 //! | `kernel = cubic-spline` | (stopped at 5 s: 0.881) | 0.8, 1.4, 2.4, 2.3 |
 //! | `density_diffusion = molteni-colagrossi` | 0.967, 1.029 | 0.6, 1.5, 1.5, 0.6, 0.8 |
+//! | `density_diffusion = antuono` (session 17) | 0.947, 1.015 | 0.5, 1.3, 2.4, 1.5, 1.0 |
+//!
+//! Antuono et al.'s delta-SPH (session 17, [`crate::sph::DensityDiffusion::Antuono`]: the
+//! Molteni-Colagrossi term less the pair's renormalised density gradients, so that no
+//! linear density field diffuses, at the free surface as inside) keeps the water column as
+//! Fourtakas does (gravitational energy -0.82 J/m over the run, 1.32 J/m dissipated;
+//! celerity -0.04 %; per period down to 0.989; 1,293 s CPU, 1.7 times Fourtakas's 767) and
+//! halves the pattern's last two periods, but the lowest sample is the same: the last 0.45 s
+//! fall from 0.985 to 0.948 of the first sample as the crest crosses x mod L = 1.3-1.9 m, the
+//! water that started on the initial crest's back face (the low samples of the fourth
+//! period, 6.1-6.3 s, are over the same stretch). The pattern is localised there rather than
+//! sinusoidal (second harmonic 0.2-0.55 % beside the first).
 //!
 //! The Molteni-Colagrossi row passes the band, and is not a fix: without the hydrostatic
 //! part taken out, the diffusion moves the water (the particles' gravitational energy falls

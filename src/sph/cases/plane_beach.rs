@@ -66,7 +66,7 @@
 //! breaks at ~3 times its depth (above). `wave = cnoidal` runs a stream-function train of H =
 //! alpha h at the toe and period `period_s` (default 2.5 s: the study's realistic train, 13.3 s
 //! at 8.5 m, at Froude scale in the 0.3 m tank) onto the same beach with the `profile` case's
-//! set-up ([`build_train_beach`]: Goring's piston half a wavelength before the toe, crest 2
+//! set-up (`build_train_beach`: Goring's piston half a wavelength before the toe, crest 2
 //! analysed, dp = H / `particles_per_height`, default 10, outputs every T/40 unless given),
 //! and reports the breaker index crest to trough (`break_index`; zero-downcrossing, the
 //! crest and the trough behind it) beside eq. 6a and 6b for the simulated H_b. Measured

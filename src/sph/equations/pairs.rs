@@ -17,6 +17,12 @@
 //! 8 % fewer instructions (callgrind, 10k, 20 steps). Cells of half the support (a 5x5 block, 25 % fewer candidates)
 //! and the divisions moved into the collecting loop were tried and measured no faster.
 //!
+//! With Antuono et al.'s delta-SPH ([`DensityDiffusion::Antuono`]) each particle's
+//! renormalised density gradient is gathered first, in a pass of its own
+//! (`density_gradients`), and each pair's diffusion loses the linear part of its density
+//! difference (REFERENCES.md 5.5). Measured on the cnoidal channel (10,700 particles, 1
+//! thread): 1.7 times the CPU of the Fourtakas form.
+//!
 //! Determinism: the sorted particles are cut into strips of [`STRIP_ROWS`] cell rows. A strip
 //! writes to its own particles and to the first row of the next strip (a pair's second
 //! particle is at most one cell row above the first), so all even strips can run at once, then
@@ -150,6 +156,8 @@ fn states(c: &Constants, f: &ParticleSet) -> Vec<State> {
 /// [`super::rates`] for each term). `ta` and `tb` are the SPS stresses over rho^2 of a and b
 /// (read only with SPS on).
 #[inline(always)]
+/// `gr` is `(G_a + G_b) . r_ab / 2` of the particles' renormalised density gradients
+/// (read only with [`DensityDiffusion::Antuono`]).
 #[allow(clippy::too_many_arguments)]
 fn pair<K: Kernel, const EXTRA: bool>(
     k: &K,
@@ -163,6 +171,7 @@ fn pair<K: Kernel, const EXTRA: bool>(
     r2: f64,
     r: f64,
     fac: f64,
+    gr: f64,
 ) -> (Side, Side) {
     let mut sa = Side::default();
     sa.core.neighbours = 1;
@@ -213,6 +222,12 @@ fn pair<K: Kernel, const EXTRA: bool>(
             da -= ra * xa * (C1 - C2 * xa);
             let xb = -b.kf * dz;
             db -= rb * xb * (C1 - C2 * xb);
+        } else if c.diffusion == DensityDiffusion::Antuono {
+            // psi_ab = 2 (rho_b - rho_a) r_ba / r^2 - (G_a + G_b): along r_ab, whose
+            // gradient the pair term projects on, the linear part (G_a + G_b) . r_ab / 2 of
+            // the density difference comes out, so a linear field gives no diffusion
+            da += gr;
+            db -= gr;
         }
         let g = -fac * r2 * inv;
         sa.core.dd = da * g * b.inv_rho;
@@ -273,6 +288,70 @@ fn pair<K: Kernel, const EXTRA: bool>(
         }
     }
     (sa, sb)
+}
+
+/// A renormalisation matrix whose determinant is under this is taken as singular (a
+/// particle with neighbours on one side only, a droplet): its gradient is set to zero, so
+/// its pairs diffuse as Molteni-Colagrossi's. With the full support the matrix is the
+/// identity to the lattice's discretisation error (determinant ~1), half a support (a flat
+/// free surface) gives ~0.25, a quarter (a corner) ~0.06.
+pub const RENORMALISATION_MIN_DET: f64 = 0.01;
+
+/// Each fluid particle's renormalised density gradient over its fluid neighbours (Antuono et
+/// al. 2010, REFERENCES.md 5.5): `G_a = L_a sum_b (rho_b - rho_a) grad_a W_ab V_b` with `L_a =
+/// [sum_b (x_b - x_a) (x) grad_a W_ab V_b]^-1`, exact for a linear field wherever `L_a`
+/// exists (zero where its determinant is under [`RENORMALISATION_MIN_DET`]). Gathered per
+/// particle (each particle's sums in the sorted order of its cell block), so the numbers do
+/// not depend on the thread count. The mass cancels between the two sums.
+fn density_gradients<K: Kernel>(
+    pool: Option<&rayon::ThreadPool>,
+    k: &K,
+    c: &Constants,
+    grid: &CellGrid,
+    cell: &[u32],
+    fstarts: &[u32],
+    st: &[State],
+) -> Vec<[f64; 2]> {
+    use rayon::prelude::*;
+    let s2 = c.support2;
+    let one = |nb: &mut Neighbours, i: usize| -> [f64; 2] {
+        let si = &st[i];
+        let ranges = grid.block(cell[i], fstarts);
+        let n = nb.collect(k, s2, si, st, &ranges);
+        // m = sum V (-F) r r^T (symmetric), g = sum V (rho_b - rho_a) F r, r = x_a - x_b
+        let (mut mxx, mut mxz, mut mzz, mut gx, mut gz) = (0.0, 0.0, 0.0, 0.0, 0.0);
+        for (nc, &(_, fac)) in nb.near[..n].iter().zip(&nb.rf[..n]) {
+            let sj = &st[nc.j];
+            let v = sj.inv_rho;
+            let w = -fac * v;
+            mxx += w * nc.dx * nc.dx;
+            mxz += w * nc.dx * nc.dz;
+            mzz += w * nc.dz * nc.dz;
+            let d = (sj.rho - si.rho) * fac * v;
+            gx += d * nc.dx;
+            gz += d * nc.dz;
+        }
+        // the volumes above carry 1/rho only: scale the matrix to the mass's units for the
+        // determinant test (V = m / rho)
+        let det = mxx * mzz - mxz * mxz;
+        let m2 = c.mass * c.mass;
+        if (det * m2).is_nan() || det * m2 < RENORMALISATION_MIN_DET {
+            return [0.0, 0.0];
+        }
+        [(mzz * gx - mxz * gz) / det, (mxx * gz - mxz * gx) / det]
+    };
+    match pool {
+        None => {
+            let mut nb = Neighbours::default();
+            (0..st.len()).map(|i| one(&mut nb, i)).collect()
+        }
+        Some(p) => p.install(|| {
+            (0..st.len())
+                .into_par_iter()
+                .map_init(Neighbours::default, one)
+                .collect()
+        }),
+    }
 }
 
 /// Whether the optional sums are needed.
@@ -366,12 +445,14 @@ fn strip_pairs<K: Kernel, const EXTRA: bool>(
     fstarts: &[u32],
     tau: &[[f64; 3]],
     st: &[State],
+    grad: &[[f64; 2]],
     own: [usize; 2],
     lo: usize,
     core: &mut [PairCore],
     extra: &mut [PairExtra],
 ) {
     const NO_TAU: [f64; 3] = [0.0; 3];
+    let antuono = c.diffusion == DensityDiffusion::Antuono;
     let s2 = c.support2;
     debug_assert_eq!(EXTRA, !extra.is_empty());
     let mut nb = Neighbours::default();
@@ -388,7 +469,14 @@ fn strip_pairs<K: Kernel, const EXTRA: bool>(
         for (nc, &(r, fac)) in nb.near[..n].iter().zip(&nb.rf[..n]) {
             let j = nc.j;
             let tb = if c.sps { &tau[j] } else { &NO_TAU };
-            let (sa, sb) = pair::<K, EXTRA>(k, c, &si, &st[j], ta, tb, nc.dx, nc.dz, nc.r2, r, fac);
+            let gr = if antuono {
+                let (ga, gb) = (grad[i], grad[j]);
+                0.5 * ((ga[0] + gb[0]) * nc.dx + (ga[1] + gb[1]) * nc.dz)
+            } else {
+                0.0
+            };
+            let (sa, sb) =
+                pair::<K, EXTRA>(k, c, &si, &st[j], ta, tb, nc.dx, nc.dz, nc.r2, r, fac, gr);
             core[j - lo].merge(&sb.core);
             acc.merge(&sa.core);
             if EXTRA {
@@ -428,6 +516,11 @@ pub fn all_pairs<K: Kernel>(
         extra.resize(n, PairExtra::default());
     }
     let st = states(c, f);
+    let grad = if c.diffusion == DensityDiffusion::Antuono {
+        density_gradients(pool, k, c, grid, &f.cell, fstarts, &st)
+    } else {
+        Vec::new()
+    };
     let ns = strips(grid);
     for phase in 0..2 {
         // the write ranges of this phase's strips are disjoint: split the arrays along them
@@ -453,10 +546,11 @@ pub fn all_pairs<K: Kernel>(
             base = write[1];
         }
         let run = |(own, lo, cc, ee): ([usize; 2], usize, &mut [PairCore], &mut [PairExtra])| {
+            let cell = &f.cell;
             if ee.is_empty() {
-                strip_pairs::<K, false>(k, c, grid, &f.cell, fstarts, tau, &st, own, lo, cc, ee)
+                strip_pairs::<K, false>(k, c, grid, cell, fstarts, tau, &st, &grad, own, lo, cc, ee)
             } else {
-                strip_pairs::<K, true>(k, c, grid, &f.cell, fstarts, tau, &st, own, lo, cc, ee)
+                strip_pairs::<K, true>(k, c, grid, cell, fstarts, tau, &st, &grad, own, lo, cc, ee)
             }
         };
         match pool {
@@ -480,6 +574,7 @@ mod tests {
         grid: &CellGrid,
         f: &ParticleSet,
         tau: &[[f64; 3]],
+        grad: &[[f64; 2]],
     ) -> (Vec<PairCore>, Vec<PairExtra>) {
         let n = f.len();
         let mut core = vec![PairCore::default(); n];
@@ -510,6 +605,10 @@ mod tests {
                     r2,
                     r,
                     k.grad_factor(r),
+                    match grad {
+                        [] => 0.0,
+                        g => 0.5 * ((g[i][0] + g[j][0]) * dx + (g[i][1] + g[j][1]) * dz),
+                    },
                 );
                 core[i].merge(&sa.core);
                 extra[i].merge(&sa.ex);
@@ -607,7 +706,7 @@ mod tests {
             // sort (the ids record the permutation, so tau follows its particle)
             CellSorter::default().sort(&grid, &mut f, &mut starts);
             let tau: Vec<[f64; 3]> = f.id.iter().map(|&id| tau0[id as usize]).collect();
-            let (gc, ge) = gather(&k, &c, &grid, &f, &tau);
+            let (gc, ge) = gather(&k, &c, &grid, &f, &tau, &[]);
             let (mut core, mut extra) = (Vec::new(), Vec::new());
             all_pairs(
                 None, &k, &c, &grid, &f, &starts, &tau, &mut core, &mut extra,
@@ -663,6 +762,93 @@ mod tests {
                     &mut e2,
                 );
                 assert!(c2 == core && e2 == extra, "{threads} threads");
+            }
+        }
+    }
+
+    /// The scene with the density set to a linear field, sorted.
+    fn linear_scene(
+        periodic: bool,
+        diffusion: DensityDiffusion,
+    ) -> (WendlandC2, Constants, CellGrid, ParticleSet, Vec<u32>) {
+        let (k, mut c, grid, mut f, _) = scene(periodic);
+        c.diffusion = diffusion;
+        let mut starts = Vec::new();
+        CellSorter::default().sort(&grid, &mut f, &mut starts);
+        for i in 0..f.len() {
+            // periodic in x: a linear field in z only (x would jump at the seam)
+            let gx = if periodic { 0.0 } else { 30.0 };
+            f.rho[i] = 1000.0 + gx * f.x[i] + 50.0 * f.z[i];
+            f.p[i] = c.eos.pressure(f.rho[i]);
+            f.pt[i] = f.p[i] / (f.rho[i] * f.rho[i]);
+        }
+        (k, c, grid, f, starts)
+    }
+
+    #[test]
+    fn renormalised_gradient_is_exact_for_a_linear_density_edges_included() {
+        // 20 x 14 jittered particles: every particle, the block's edges and corners included
+        // (their supports a half and a quarter full), has the field's gradient to rounding
+        for periodic in [false, true] {
+            let (k, c, grid, f, starts) = linear_scene(periodic, DensityDiffusion::Antuono);
+            let st = states(&c, &f);
+            let g = density_gradients(None, &k, &c, &grid, &f.cell, &starts, &st);
+            let gx = if periodic { 0.0 } else { 30.0 };
+            for (i, gi) in g.iter().enumerate() {
+                assert!(
+                    (gi[0] - gx).abs() < 1e-8 && (gi[1] - 50.0).abs() < 1e-8,
+                    "particle {i} at ({}, {}): {gi:?}",
+                    f.x[i],
+                    f.z[i]
+                );
+            }
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(2)
+                .build()
+                .unwrap();
+            let g2 = density_gradients(Some(&pool), &k, &c, &grid, &f.cell, &starts, &st);
+            assert!(g2 == g, "2 threads");
+        }
+    }
+
+    #[test]
+    fn antuono_diffusion_leaves_a_linear_density_alone_where_molteni_colagrossi_does_not() {
+        for periodic in [false, true] {
+            let (k, c, grid, f, starts) = linear_scene(periodic, DensityDiffusion::Antuono);
+            let (mut core, mut extra) = (Vec::new(), Vec::new());
+            let tau = vec![[0.0; 3]; f.len()];
+            all_pairs(
+                None, &k, &c, &grid, &f, &starts, &tau, &mut core, &mut extra,
+            );
+            let mut mc = c.clone();
+            mc.diffusion = DensityDiffusion::MolteniColagrossi;
+            let (mut core_mc, mut extra_mc) = (Vec::new(), Vec::new());
+            all_pairs(
+                None,
+                &k,
+                &mc,
+                &grid,
+                &f,
+                &starts,
+                &tau,
+                &mut core_mc,
+                &mut extra_mc,
+            );
+            // MC diffuses the linear field where the support is cut (the block's top, bottom
+            // and, open, its sides): the scale of the term
+            let scale = core_mc.iter().map(|r| r.dd.abs()).fold(0.0, f64::max);
+            assert!(scale > 0.0);
+            let worst = core.iter().map(|r| r.dd.abs()).fold(0.0, f64::max);
+            assert!(
+                worst < 1e-9 * scale,
+                "Antuono {worst:e} against MC {scale:e}"
+            );
+            // the strips against the gather, with the gradients
+            let st = states(&c, &f);
+            let g = density_gradients(None, &k, &c, &grid, &f.cell, &starts, &st);
+            let (gc, _) = gather(&k, &c, &grid, &f, &tau, &g);
+            for i in 0..f.len() {
+                assert!(close(gc[i].dd, core[i].dd, scale), "{i}");
             }
         }
     }
