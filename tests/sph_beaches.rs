@@ -323,7 +323,10 @@ fn issue_6_plane_beach_1_15_plunges_at_the_breaker_index() {
     // particles, 1,084 s: 3.02 s, 7.66 m over 0.023 m, 4.26). Session 10: on extrapolated
     // walls the lip opens from h/dp 30 (3.02 s, 7.68 m, 4.41; h/dp 40: 2.98 s, 7.60 m, 3.87;
     // the front turns vertical over 3.48 and 2.95 times its depth), so neither bed meets the
-    // band (next test; table in cases/plane_beach.rs).
+    // band (next test; table in cases/plane_beach.rs). Session 17: the band is that of
+    // periodic waves (BRIEF eq. 5-6); a train on this beach meets it
+    // (`issue_6_plane_beach_1_15_train_plunges_in_the_breaker_index_band`: 1.03). This test
+    // stays as the record of the solitary wave's own index.
     let (_, s) = plane_beach_15("0.015");
     assert!(s.broke, "{s:?}");
     assert_eq!(s.break_rule, Some("overturning"), "{s:?}");
@@ -374,7 +377,10 @@ fn issue_6_plane_beach_1_15_plunges_on_extrapolated_walls() {
 /// Run the 1:15 beach with a train (`wave = cnoidal`, H/h 0.3 at the toe, T 2.5 s) at
 /// `per_height` particles per height, outputs every 0.025 s (the lip opens and closes within
 /// ~0.1 s); its JSON scalars.
-fn train_beach_15(per_height: &str, threads: &str) -> serde_json::Map<String, serde_json::Value> {
+fn train_beach_15(
+    per_height: &str,
+    threads: &str,
+) -> (Vec<Vec<f64>>, serde_json::Map<String, serde_json::Value>) {
     let mut c = case(
         "plane-beach",
         &[
@@ -402,7 +408,7 @@ fn train_beach_15(per_height: &str, threads: &str) -> serde_json::Map<String, se
     let p = profile_probe(&c);
     let (a, b) = p.tracker.crest_range_at(num(&m, "break_t_s"));
     assert!((a..=b).contains(&num(&m, "break_x_m")), "{a}..{b}");
-    m
+    (s.state.probe, m)
 }
 
 fn num(m: &serde_json::Map<String, serde_json::Value>, k: &str) -> f64 {
@@ -416,21 +422,68 @@ fn num(m: &serde_json::Map<String, serde_json::Value>, k: &str) -> f64 {
 /// study's realistic train (13.3 s at 8.5 m) at Froude scale in the 0.3 m tank: xi_0 = 0.69,
 /// plunging by BRIEF's bands. Measured (session 17, CLI, 1 thread; 10 per height as this
 /// test): the second crest, the first interior one, plunges with an open lip at 8.03 s, x
-/// 5.08 m (2.91 m up the slope) over 0.106 m of still water, H_b 0.114 m crest to trough
-/// (zero-downcrossing: the crest and the trough behind it), H_b/h_b 1.07, where eq. 6a gives
-/// 1.02 and 6b 1.05 for its xi_b 0.62; the lip encloses air by 8.25 s; bed layer 0.96; 16,338
-/// particles, 1,050 s CPU.
+/// 5.08 m (2.91 m up the slope) over 0.106 m of still water, H_b 0.109 m crest to trough
+/// (zero-downcrossing: the crest and the trough behind it), H_b/h_b 1.03, where eq. 6a gives
+/// 1.02 and 6b 1.06 for its xi_b 0.63; the lip touches down on the trough ahead and encloses
+/// air (a closed pocket from 8.18 s); bed layer 0.96; 16,338 particles, 1,050 s CPU (as this
+/// test, on 2 threads: the same run to the digit, 1,100 s sharing the machine).
 #[test]
-#[ignore = "slow: 16,300 particles over 9.6 s, about 12 minutes on 2 threads"]
+#[ignore = "slow: 16,300 particles over 9.6 s, about 12 minutes on 2 threads (18 sharing them)"]
 fn issue_6_plane_beach_1_15_train_plunges_in_the_breaker_index_band() {
-    let m = train_beach_15("10", "2");
+    let (rows, m) = train_beach_15("10", "2");
     assert_eq!(m["break_rule"], "overturning", "{m:?}");
     assert_eq!(m["breaker_type"], "plunging", "{m:?}");
+    // the lip touches down and encloses air: a closed pocket under the crest within 0.3 s
+    // of the open lip (measured: 0.15 s)
+    let tb = num(&m, "break_t_s");
+    assert!(
+        rows.iter()
+            .any(|r| r[col::T] > tb && r[col::T] <= tb + 0.3 && r[col::CAVITY] == 2.0),
+        "no closed air pocket within 0.3 s of the break at {tb} s"
+    );
     assert!(num(&m, "break_depth_m") > 0.0, "over water");
     let gamma = num(&m, "break_index");
     assert!((0.7..=1.3).contains(&gamma), "H_b/h_b = {gamma}");
     let bl = num(&m, "bed_layer_ratio_max");
     assert!(bl <= 1.2, "bed layer ratio {bl}");
+}
+
+/// Issue 6's resolution study of the plane beach with the train of the test above: 8, 10 and
+/// 12 particles per height (dp 11.25, 9 and 7.5 mm), outputs every 0.025 s (the crest moves
+/// ~0.04 m between outputs). Measured (session 17, CLI, 1 thread):
+///
+/// | per height | particles | open lip: t, x | h_b | H_b | H_b/h_b | CPU |
+/// |---|---|---|---|---|---|---|
+/// | 8 | 10,456 | 8.075 s, 5.157 m | 0.100 m | 0.107 m | 1.07 | 561 s |
+/// | 10 | 16,338 | 8.025 s, 5.075 m | 0.106 m | 0.109 m | 1.03 | 1,050 s |
+/// | 12 | 23,528 | 8.025 s, 5.098 m | 0.104 m | 0.111 m | 1.06 | 1,917 s |
+///
+/// The lip opens at the same output from 10 per height on, 0.08 m and then 0.02 m apart (half
+/// an output's travel), and the index stays within 1.03-1.07 (eq. 6a 1.02, 6b 1.06). The test
+/// asserts the shrinking step and that 10 to 12 moves the lip by less than an output's
+/// travel, with every resolution plunging inside the band.
+#[test]
+#[ignore = "slow: 10,500, 16,300 and 23,500 particles over 9.6 s, about 35 minutes on 2 threads"]
+fn issue_6_plane_beach_train_resolution_study_converges() {
+    let mut xs = Vec::new();
+    for n in ["8", "10", "12"] {
+        let (_, m) = train_beach_15(n, "2");
+        assert_eq!(m["break_rule"], "overturning", "{n}: {m:?}");
+        assert_eq!(m["breaker_type"], "plunging", "{n}: {m:?}");
+        let gamma = num(&m, "break_index");
+        assert!(
+            (0.7..=1.3).contains(&gamma),
+            "{n} per height: H_b/h_b = {gamma}"
+        );
+        xs.push(num(&m, "break_x_m"));
+    }
+    let (d1, d2) = ((xs[1] - xs[0]).abs(), (xs[2] - xs[1]).abs());
+    eprintln!("break x {xs:?}: steps {d1:.3}, {d2:.3} m");
+    assert!(d2 < d1, "break x {xs:?}: the steps do not shrink");
+    assert!(
+        d2 < 0.04,
+        "break x {xs:?}: 10 to 12 per height moves it {d2} m"
+    );
 }
 
 #[test]

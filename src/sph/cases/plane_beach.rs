@@ -70,13 +70,21 @@
 //! analysed, dp = H / `particles_per_height`, default 10, outputs every T/40 unless given),
 //! and reports the breaker index crest to trough (`break_index`; zero-downcrossing, the
 //! crest and the trough behind it) beside eq. 6a and 6b for the simulated H_b. Measured
+//! (the 8 and 10 rows' H_b re-read from their break frames with the trough's running median,
+//! which came after those runs: without it a column reading a spacing low gave 0.114 m)
 //! (CLI, 1 thread, outputs every 0.025 s; xi_0 = 0.69, plunging by BRIEF's bands; the break is
 //! the first output with an open lip over the analysed crest):
 //!
 //! | per height | particles | open lip: t, x | h_b | H_b | H_b/h_b | eq. 6a, 6b | bed layer | CPU |
 //! |---|---|---|---|---|---|---|---|---|
-//! | 8 | 10,456 | 8.08 s, 5.157 m | 0.100 m | 0.114 m | 1.14 | 1.01, 1.05 | 0.98 | 561 s |
-//! | 10 | 16,338 | 8.03 s, 5.075 m | 0.106 m | 0.114 m | 1.07 | 1.02, 1.05 | 0.96 | 1,050 s |
+//! | 8 | 10,456 | 8.08 s, 5.157 m | 0.100 m | 0.107 m | 1.07 | 1.02, 1.06 | 0.98 | 561 s |
+//! | 10 | 16,338 | 8.03 s, 5.075 m | 0.106 m | 0.109 m | 1.03 | 1.02, 1.06 | 0.96 | 1,050 s |
+//! | 12 | 23,528 | 8.03 s, 5.098 m | 0.104 m | 0.111 m | 1.06 | 1.02, 1.06 | 0.92 | 1,917 s |
+//!
+//! The lip opens at the same output from 10 per height on (the crest moves ~0.04 m between
+//! outputs), 0.08 m and then 0.02 m apart, and the index stays within 1.03-1.07, within 3 %
+//! of eq. 6b and 1-5 % over 6a: converged to an output's travel
+//! (tests/sph_beaches.rs, `issue_6_plane_beach_train_resolution_study_converges`).
 //!
 //! The lip encloses air within 0.2 s (frames at 8.13 and 8.25 s: a jet thrown 0.2 m ahead of
 //! the face, touching down on the trough ahead).
