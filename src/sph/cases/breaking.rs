@@ -242,17 +242,10 @@ impl BreakingTracker {
         boundary: &[[f64; 2]],
         dp_m: f64,
     ) -> Option<FrameBreaking> {
-        let (x0, x1) = range_m;
+        let x0 = range_m.0;
         let bin = dp_m;
-        let n = (((x1 - x0) / bin).ceil().max(1.0)) as usize;
-        let mut top = vec![f64::NEG_INFINITY; n];
-        for p in fluid {
-            if p[0] < x0 || p[0] >= x1 {
-                continue;
-            }
-            let k = (((p[0] - x0) / bin) as usize).min(n - 1);
-            top[k] = top[k].max(p[1]);
-        }
+        let top = column_tops(fluid, range_m, bin);
+        let n = top.len();
         let xc = |k: usize| x0 + (k as f64 + 0.5) * bin;
         let prof: Vec<(f64, f64)> = top
             .iter()
@@ -344,15 +337,7 @@ impl BreakingTracker {
         if x1.partial_cmp(&x0) != Some(std::cmp::Ordering::Greater) {
             return None;
         }
-        let n = (((x1 - x0) / dp_m).ceil().max(1.0)) as usize;
-        let mut top = vec![f64::NEG_INFINITY; n];
-        for p in fluid {
-            if p[0] < x0 || p[0] >= x1 {
-                continue;
-            }
-            let k = (((p[0] - x0) / dp_m) as usize).min(n - 1);
-            top[k] = top[k].max(p[1]);
-        }
+        let top = column_tops(fluid, range_m, dp_m);
         // a running median over 5 occupied bins first: a bin whose top-row particle has
         // drifted into its neighbour reads a spacing or more low (seen 3 dp low on a
         // shoaling train at 8 per height), and one such bin must not be taken for the trough
@@ -557,6 +542,22 @@ impl BreakingTracker {
     pub fn scalars(&self, rows: &[Vec<f64>]) -> serde_json::Map<String, serde_json::Value> {
         self.summary(rows).to_json()
     }
+}
+
+/// The highest fluid point of each `bin_m`-wide column from `range.0` over `[range.0,
+/// range.1)` (`NEG_INFINITY` where a column holds none; the last column takes the remainder).
+fn column_tops(fluid: &[[f64; 2]], range: (f64, f64), bin_m: f64) -> Vec<f64> {
+    let (x0, x1) = range;
+    let n = (((x1 - x0) / bin_m).ceil().max(1.0)) as usize;
+    let mut top = vec![f64::NEG_INFINITY; n];
+    for p in fluid {
+        if p[0] < x0 || p[0] >= x1 {
+            continue;
+        }
+        let k = (((p[0] - x0) / bin_m) as usize).min(n - 1);
+        top[k] = top[k].max(p[1]);
+    }
+    top
 }
 
 /// `window` (m) widened to whole bins of width `bin_m` counted from `range.0`, within `range`.
