@@ -99,10 +99,12 @@
 //! Fourtakas does (gravitational energy -0.82 J/m over the run, 1.32 J/m dissipated;
 //! celerity -0.04 %; per period down to 0.989; 1,293 s CPU, 1.7 times Fourtakas's 767) and
 //! halves the pattern's last two periods, but the lowest sample is the same: the last 0.45 s
-//! fall from 0.985 to 0.948 of the first sample as the crest crosses x mod L = 1.3-1.9 m, the
-//! water that started on the initial crest's back face (the low samples of the fourth
-//! period, 6.1-6.3 s, are over the same stretch). The pattern is localised there rather than
-//! sinusoidal (second harmonic 0.2-0.55 % beside the first).
+//! fall from 0.985 to 0.948 of the first sample as the crest crosses x mod L = 1.3-1.9 m (the
+//! low samples of the fourth period, 6.1-6.3 s, are over the same stretch). Read from the
+//! frames, the top 3 dp under the crest there is water that started at x0 = 1.0-1.6 m, in
+//! the initial trough and on the lower back face (under the higher crests of 6.8-7.2 s,
+//! x0 = 0.2-0.8 m: the front face), its pressure 148-156 Pa against 143-149 Pa. The pattern is
+//! localised rather than sinusoidal (second harmonic 0.2-0.55 % beside the first).
 //!
 //! The Molteni-Colagrossi row passes the band, and is not a fix: without the hydrostatic
 //! part taken out, the diffusion moves the water (the particles' gravitational energy falls
