@@ -461,9 +461,11 @@ fn issue_6_plane_beach_1_15_train_plunges_in_the_breaker_index_band() {
 /// The lip opens at the same output from 10 per height on, 0.08 m and then 0.02 m apart (half
 /// an output's travel), and the index stays within 1.03-1.07 (eq. 6a 1.02, 6b 1.06). The test
 /// asserts the shrinking step and that 10 to 12 moves the lip by less than an output's
-/// travel, with every resolution plunging inside the band.
+/// travel, with every resolution plunging inside the band. Run as the test (session 17, 2
+/// threads, sharing the machine with CI for 13 minutes): passes, the CLI runs to the digit,
+/// 3,148 s.
 #[test]
-#[ignore = "slow: 10,500, 16,300 and 23,500 particles over 9.6 s, about 35 minutes on 2 threads"]
+#[ignore = "slow: 10,500, 16,300 and 23,500 particles over 9.6 s, about 45 minutes on 2 threads"]
 fn issue_6_plane_beach_train_resolution_study_converges() {
     let mut xs = Vec::new();
     for n in ["8", "10", "12"] {
