@@ -568,3 +568,61 @@ fn issue_6_synolakis_runup_converges() {
         "run-up moves with resolution: {r:?}"
     );
 }
+
+/// Fluid particles inside the bed at the end of a run: below the top row of wall particles
+/// (by a quarter spacing) of their own 1-dp column, seaward of the beach's toe (the back
+/// wall's columns left out).
+fn inside_the_bed(c: &Case, toe_x_m: f64) -> usize {
+    let (f, b) = (&c.world.fluid, &c.world.bound);
+    let dp = c.world.params.dp_m;
+    let col = |x: f64| (x / dp).floor() as i64;
+    let mut top = std::collections::HashMap::new();
+    for i in 0..b.len() {
+        let t = top.entry(col(b.x[i])).or_insert(f64::NEG_INFINITY);
+        *t = b.z[i].max(*t);
+    }
+    (0..f.len())
+        .filter(|&i| f.x[i] > toe_x_m)
+        .filter(|&i| {
+            top.get(&col(f.x[i]))
+                .is_some_and(|&t| f.z[i] < t - 0.25 * dp)
+        })
+        .count()
+}
+
+#[test]
+fn issue_6_renormalised_swash_stays_on_the_bed() {
+    // Synolakis' wave at d/10 to t = 3.2 s (its swash up the 1:19.85 beach from 2.5 s), the
+    // fluid pairs' gradients renormalised at half weight. Session 18's form (no floor under
+    // M's eigenvalues, the full weight up to the walls) put swash particles into the bed
+    // from 2.8 s (measured at d/10: 5-7 of them by 2.84-3.03 s, falling through; at d/20 the
+    // run diverged at 4.47 s) where the film is thinner than the kernel's support: the
+    // surface cuts it above and the wall completes it below, and the corrected continuity
+    // carries the film's stretching as tension, which pulls its particles into the wall.
+    // Tapered to the plain gradient within about 1.5 dp of the walls (`gradient_correction_
+    // wall_fraction`, default 0.02), with the stretch capped at 2 (`gradient_correction_floor`
+    // 0.5), none enter it (session 19; d/20 and d/25 then run to the end: 0.0117 and 0.0100 d
+    // RMS at t* = 15).
+    let toe = |c: &Case| synolakis_probe(c).beach.toe_x_m;
+    let base = [
+        ("dp_m", "0.015"),
+        ("t_end_s", "3.2"),
+        ("threads", "1"),
+        ("gradient_correction", "renormalised"),
+        ("gradient_correction_weight", "0.5"),
+    ];
+    let mut now = case("synolakis", &base);
+    run_case(&mut now);
+    let n_now = inside_the_bed(&now, toe(&now));
+    let mut old_kv = base.to_vec();
+    old_kv.extend([
+        ("gradient_correction_floor", "0"),
+        ("gradient_correction_wall_fraction", "inf"),
+    ]);
+    let mut old = case("synolakis", &old_kv);
+    run_case(&mut old);
+    let n_old = inside_the_bed(&old, toe(&old));
+    eprintln!("swash particles inside the bed at 3.2 s: {n_now} (session 18's form: {n_old})");
+    assert_eq!(n_now, 0, "inside the bed");
+    assert!(n_old >= 3, "session 18's form: {n_old} inside the bed");
+}

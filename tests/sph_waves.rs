@@ -596,7 +596,11 @@ fn issue_6_cnoidal_channel_alpha_0_4() {
 /// cnoidal_channel module docs); H/h 0.2 at 0.5 is the check on another wave ([0.981, 1.011],
 /// per period 0.994, celerity -0.05 %). The H/h 0.4 test run as the test (session 18, 2
 /// threads, 1,331 s sharing the machine): passes, the CLI run to the digit ([0.98038,
-/// 1.00665], celerity -0.075 %).
+/// 1.00665], celerity -0.075 %). Session 19 added the option's floor under M's eigenvalues
+/// and its taper at the walls (defaults 0.5 and 0.02) and corrected the wall pairs too; CLI
+/// runs of these settings since: H/h 0.4 [0.975, 1.007], per period 0.994, celerity -0.07 %
+/// (713 s CPU); H/h 0.2 [0.981, 1.012], per period 0.993, celerity -0.04 % (665 s). Not run
+/// as the tests since.
 const HALF_RENORMALISED: [(&str, &str); 2] = [
     ("gradient_correction", "renormalised"),
     ("gradient_correction_weight", "0.5"),

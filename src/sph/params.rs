@@ -132,6 +132,23 @@ pub struct SphParams {
     /// `gradient_correction_weight`, 0 to 1; read only with `gradient_correction =
     /// renormalised`). Default 1 (Bonet and Lok's full correction).
     pub gradient_correction_weight: f64,
+    /// The smallest eigenvalue of the moment matrix M that the renormalisation inverts as it
+    /// is (key `gradient_correction_floor`, 0 to 1): smaller ones are raised to it, so no
+    /// direction's gradient is stretched by more than `1/floor` at full weight. Default 0.5
+    /// (a flat free surface's top row, half a support; see
+    /// [`crate::sph::equations::pairs`]); 0 inverts M as it is wherever its determinant
+    /// allows (session 18's scheme).
+    pub gradient_correction_floor: f64,
+    /// Next to a wall the weight tapers to zero, `beta (1 - B_a/B_off)` clamped to [0, beta],
+    /// with `B_a = sum_wall V_b W_ab` the walls' kernel volume fraction at the particle (1/2 on
+    /// the wall's face, 0 beyond 2h of it): key `gradient_correction_wall_fraction` = `B_off`
+    /// (positive; default 0.02: plain gradients in the rows within about 1.5 dp of the bed at
+    /// h = 1.5 dp, 2.5 dp at h = 2.5 dp; `inf` keeps the full weight at the walls). Why: there
+    /// the wall particles complete the support, so the correction is for the free surface
+    /// alone where the layer is thinner than the support (a swash), and there its stiffer,
+    /// tension-carrying continuity let particles sink into the bed (Synolakis' case, session
+    /// 19; [`crate::sph::equations::pairs`]).
+    pub gradient_correction_wall_fraction: f64,
     /// Droplets hold no tension: a fluid particle with no fluid neighbour within the kernel
     /// support has its density raised to rho0 whenever it falls below
     /// ([`crate::sph::droplets`]). Default on; `--set droplets=continuity` leaves every density
@@ -209,6 +226,8 @@ impl Default for SphParams {
             delta: 0.1,
             gradient_correction: false,
             gradient_correction_weight: 1.0,
+            gradient_correction_floor: 0.5,
+            gradient_correction_wall_fraction: 0.02,
             droplet_floor: true,
             xsph_eps: 0.0,
             shepard_every: 0,
@@ -358,6 +377,31 @@ impl SphParams {
                 }
                 self.gradient_correction_weight = b
             }
+            "gradient_correction_floor" => {
+                let f = nonneg(value)?;
+                if f > 1.0 {
+                    return Err(SphError::invalid(
+                        key,
+                        format!("expected an eigenvalue floor from 0 to 1, got {value}"),
+                    ));
+                }
+                self.gradient_correction_floor = f
+            }
+            "gradient_correction_wall_fraction" => {
+                let f: f64 = value.trim().parse().map_err(|_| {
+                    SphError::invalid(
+                        key,
+                        format!("expected a positive number or inf, got {value}"),
+                    )
+                })?;
+                if f.is_nan() || f <= 0.0 {
+                    return Err(SphError::invalid(
+                        key,
+                        format!("expected a positive number or inf, got {value}"),
+                    ));
+                }
+                self.gradient_correction_wall_fraction = f
+            }
             "droplets" => self.droplet_floor = choice(value, &["continuity", "floor"])? == 1,
             "xsph" | "xsph_eps" => self.xsph_eps = nonneg(value)?,
             "shepard_every" => self.shepard_every = int(value)? as u32,
@@ -389,5 +433,34 @@ impl SphParams {
             _ => return Ok(false),
         }
         Ok(true)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_renormalisation_keys_take_their_ranges_and_name_themselves_otherwise() {
+        let mut p = SphParams::default();
+        assert!(p.set("gradient_correction_floor", "0.3").unwrap());
+        assert_eq!(p.gradient_correction_floor, 0.3);
+        assert!(p.set("gradient_correction_floor", "0").unwrap());
+        assert!(p.set("gradient_correction_wall_fraction", "inf").unwrap());
+        assert_eq!(p.gradient_correction_wall_fraction, f64::INFINITY);
+        assert!(p.set("gradient_correction_wall_fraction", " 0.05").unwrap());
+        assert_eq!(p.gradient_correction_wall_fraction, 0.05);
+        for (k, v) in [
+            ("gradient_correction_floor", "1.5"),
+            ("gradient_correction_floor", "-0.1"),
+            ("gradient_correction_wall_fraction", "0"),
+            ("gradient_correction_wall_fraction", "-1"),
+            ("gradient_correction_wall_fraction", "nan"),
+            ("gradient_correction_wall_fraction", "lots"),
+            ("gradient_correction_weight", "2"),
+        ] {
+            let e = p.set(k, v).expect_err(v).to_string();
+            assert!(e.contains(k), "{k}={v}: {e}");
+        }
     }
 }

@@ -89,6 +89,9 @@ pub struct SphWorld {
     pub(crate) rates: Vec<FluidRate>,
     pair_core: Vec<PairCore>,
     pair_extra: Vec<PairExtra>,
+    /// The renormalisation matrices of the last evaluation (`gradient_correction =
+    /// renormalised`; empty otherwise).
+    renorm: Vec<[f64; 3]>,
     brates: Vec<f64>,
     tau: Vec<[f64; 3]>,
     bound_sorted: bool,
@@ -179,6 +182,8 @@ impl SphWorld {
             sps: p.viscosity == ViscosityKind::LaminarSps,
             renormalised: p.gradient_correction,
             renormalisation_weight: p.gradient_correction_weight,
+            renormalisation_floor: p.gradient_correction_floor,
+            renormalisation_wall_fraction: p.gradient_correction_wall_fraction,
             friction_k: if p.bed_friction_cf > 0.0 {
                 p.bed_friction_cf / wall_fraction_length(p.kernel, h, p.dp_m)
             } else {
@@ -226,6 +231,7 @@ impl SphWorld {
             rates: vec![FluidRate::default(); nf],
             pair_core: Vec::new(),
             pair_extra: Vec::new(),
+            renorm: Vec::new(),
             brates: vec![0.0; nb],
             tau: Vec::new(),
             bound_sorted: false,
@@ -360,6 +366,7 @@ impl SphWorld {
             rates,
             pair_core,
             pair_extra,
+            renorm,
             brates,
             tau,
             pool,
@@ -387,10 +394,11 @@ impl SphWorld {
             &tau[..],
             pair_core,
             pair_extra,
+            renorm,
         );
-        let (pc, pe) = (&pair_core[..], &pair_extra[..]);
+        let (pc, pe, lm) = (&pair_core[..], &pair_extra[..], &renorm[..]);
         par_fill(pool.as_ref(), rates, |i| {
-            fluid_rate(i, k, c, grid, f, &pc[i], pe.get(i), b, bs)
+            fluid_rate(i, k, c, grid, f, &pc[i], pe.get(i), lm.get(i), b, bs)
         });
         let dynamic = c.boundary == BoundaryKind::Dynamic;
         if dynamic && !b.is_empty() {
@@ -399,7 +407,7 @@ impl SphWorld {
             });
         }
         let wp = if moving {
-            wall_power(k, c, grid, b, f, fs)
+            wall_power(k, c, grid, b, f, fs, lm)
         } else {
             0.0
         };

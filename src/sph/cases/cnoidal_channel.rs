@@ -97,6 +97,8 @@
 //! | `gradient_correction_weight = 0.75` (session 18) | 0.949, 1.135 | |
 //! | `gradient_correction_weight = 0.5` (session 18) | 0.980, 1.007 | |
 //! | `gradient_correction_weight = 0.25` (session 18) | 0.962, 1.010 | |
+//! | weight 0.5, the wall pairs corrected too (session 19) | 0.978, 1.010 | |
+//! | weight 0.5, and the floor 0.5 and wall taper 0.02 (session 19, the option's defaults since) | 0.975, 1.007 | |
 //!
 //! Antuono et al.'s delta-SPH (session 17, [`crate::sph::DensityDiffusion::Antuono`]: the
 //! Molteni-Colagrossi term less the pair's renormalised density gradients, so that no
@@ -190,7 +192,16 @@
 //! wall pairs keep the plain gradient while the fluid pairs beside them are corrected where
 //! the swash is a few particles thick); the dam-break front is no nearer Martin and Moyce's
 //! table (worst 16.6 % at weight 1, 18.1 % at 0.5, 17.3 % plain, a/54). So it is not the
-//! default. Also measured: the crest-to-trough height of the
+//! default. Session 19 made the option safe in the swash (the fluid particle's L on its
+//! wall pairs too, M's eigenvalues floored at 0.5, the weight tapered to zero next to a wall:
+//! [`crate::sph::equations::pairs`]): Synolakis' case then runs to the end at d/20 and d/25
+//! (`sph::cases::synolakis`), and this check gives [0.975, 1.007] at H/h 0.4 (per period
+//! 0.994, celerity -0.07 %, 713 s CPU against the plain run's 416 s: 1.7x) and [0.981,
+//! 1.012] at H/h 0.2 (per period 0.993, celerity -0.04 %, 665 s); the solitary tank at 10 per
+//! depth keeps 97.5 % of H/h 0.2 (plain 95.5 %, celerity +0.64 % against +0.93 %) and 94.2 %
+//! of H/h 0.4 (plain 92.6 %, -0.24 % against +0.07 %), 1.75x the CPU. It is still an option:
+//! making it the wave cases' default means re-running every ignored wave test (about four
+//! hours on this host's two cores). Also measured: the crest-to-trough height of the
 //! plain run follows the crest (the trough rises as the crest dips: [0.950, 1.022] of the
 //! start), so the pattern is in the wave's height, not in a mean level under it.
 //!

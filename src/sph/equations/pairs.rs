@@ -37,8 +37,20 @@
 //! the cnoidal channel's initial state (H/h 0.4, 40 per depth, h = 2.5 dp): 0.20-0.28 of the
 //! strain rate there (0.28-0.39 1/s at 1.4 1/s), 0.13 in the top row, 0.03 at 3-5 dp, under
 //! 1e-3 deeper; renormalised, under 0.013 1/s at every depth (`sph::cases::cnoidal_channel`
-//! docs for what it does to the waves). Artificial viscosity, density diffusion and the wall
-//! pairs keep the plain gradient.
+//! docs for what it does to the waves). Artificial viscosity and density diffusion keep the
+//! plain gradient; the dynamic wall pairs use the fluid particle's `L_a` on its side
+//! ([`super::rates`] module doc). Two limits (session 19): M's eigenvalues are raised to at
+//! least `gradient_correction_floor` (default 0.5) before it is inverted, so no direction is
+//! stretched by more than `1/floor` (`clamped_inverse`), and the weight tapers to zero next
+//! to a wall, `beta (1 - B_a/B_off)` with `B_a` the walls' kernel volume fraction and `B_off`
+//! = `gradient_correction_wall_fraction` (default 0.02: the rows within ~1.5 dp of the bed
+//! at h = 1.5 dp stay plain). Without them Synolakis' swash, a film thinner than the support
+//! (the surface cuts it above, the wall completes it below), carried its stretching as
+//! tension and its particles entered the bed (d/10: 8 inside it by 3.2 s; d/20: diverged at
+//! 3.2-4.5 s); with them none do and d/20 and d/25 run to the end (tests/sph_beaches.rs
+//! `issue_6_renormalised_swash_stays_on_the_bed`; the numbers in `sph::cases::synolakis`).
+//! The cnoidal channel is unchanged by them within its band (H/h 0.4: [0.975, 1.007]
+//! against [0.980, 1.007] without).
 //!
 //! Determinism: the sorted particles are cut into strips of [`STRIP_ROWS`] cell rows. A strip
 //! writes to its own particles and to the first row of the next strip (a pair's second
@@ -364,6 +376,34 @@ where
 /// free surface) gives ~0.25, a quarter (a corner) ~0.06.
 pub const RENORMALISATION_MIN_DET: f64 = 0.01;
 
+/// The inverse of the symmetric 2x2 matrix `[m_xx, m_xz, m_zz]` with its eigenvalues raised
+/// to at least `floor`, as `[xx, xz, zz]`: `V diag(1/max(lambda_i, floor)) V^T` (the
+/// renormalisation's cap on the stretch, `Constants::renormalisation_floor`: the correction
+/// stiffens the pressure force by up to the stretch, which the time step, a CFL condition on
+/// c0 and h, does not know; a swash a few particles thick or a splash with few neighbours
+/// would otherwise take stretches of 10 or more). Called only where det M is positive.
+fn clamped_inverse(m: [f64; 3], floor: f64) -> [f64; 3] {
+    let [a, b, c] = m;
+    let mean = 0.5 * (a + c);
+    let half = 0.5 * (a - c);
+    let rad = (half * half + b * b).sqrt();
+    let (l1, l2) = (mean + rad, mean - rad);
+    if l2 >= floor {
+        let det = a * c - b * b;
+        return [c / det, -b / det, a / det];
+    }
+    // the unit eigenvector of l1: (cos t, sin t) with tan 2t = 2b / (a - c)
+    let t = 0.5 * b.atan2(half);
+    let (cs, sn) = (t.cos(), t.sin());
+    let (i1, i2) = (1.0 / l1.max(floor), 1.0 / l2.max(floor));
+    // V diag(i1, i2) V^T with V = [[cs, -sn], [sn, cs]]
+    [
+        i1 * cs * cs + i2 * sn * sn,
+        (i1 - i2) * cs * sn,
+        i1 * sn * sn + i2 * cs * cs,
+    ]
+}
+
 /// Each fluid particle's renormalised density gradient over its fluid neighbours (Antuono et
 /// al. 2010, REFERENCES.md 5.5): `G_a = L_a sum_b (rho_b - rho_a) grad_a W_ab V_b` with `L_a =
 /// [sum_b (x_b - x_a) (x) grad_a W_ab V_b]^-1`, exact for a linear field wherever `L_a`
@@ -444,6 +484,8 @@ fn renormalisation_matrices<K: Kernel>(
             mxz += w * nc.dx * nc.dz;
             mzz += w * nc.dz * nc.dz;
         }
+        // the walls' kernel volume fraction B = sum_wall V_b W_ab (0 beyond 2h of the wall)
+        let mut bw = 0.0;
         if !b.is_empty() {
             for (a, e, ox) in grid.block(cell[i], bstarts) {
                 for j in a..e {
@@ -451,10 +493,13 @@ fn renormalisation_matrices<K: Kernel>(
                     let dz = si.z - b.z[j];
                     let r2 = dx * dx + dz * dz;
                     if r2 < s2 && r2 > 0.0 {
-                        let w = -k.grad_factor(r2.sqrt()) / b.rho[j];
+                        let r = r2.sqrt();
+                        let v = 1.0 / b.rho[j];
+                        let w = -k.grad_factor(r) * v;
                         mxx += w * dx * dx;
                         mxz += w * dx * dz;
                         mzz += w * dz * dz;
+                        bw += k.w(r) * v;
                     }
                 }
             }
@@ -465,10 +510,16 @@ fn renormalisation_matrices<K: Kernel>(
         if det.is_nan() || det < RENORMALISATION_MIN_DET {
             return [1.0, 0.0, 1.0];
         }
+        // tapered to the plain gradient next to a wall (see RENORMALISATION_WALL_FRACTION)
+        let beta = beta * (1.0 - m * bw / c.renormalisation_wall_fraction).clamp(0.0, 1.0);
+        if beta == 0.0 {
+            return [1.0, 0.0, 1.0];
+        }
+        let [ixx, ixz, izz] = clamped_inverse([mxx, mxz, mzz], c.renormalisation_floor);
         [
-            1.0 + beta * (mzz / det - 1.0),
-            beta * (-mxz / det),
-            1.0 + beta * (mxx / det - 1.0),
+            1.0 + beta * (ixx - 1.0),
+            beta * ixz,
+            1.0 + beta * (izz - 1.0),
         ]
     };
     per_particle(pool, st.len(), one)
@@ -622,7 +673,8 @@ fn strip_pairs<K: Kernel, const EXTRA: bool>(
 
 /// The pair sums of every fluid particle (strips in two phases, in parallel on `pool` when
 /// given). `core` and `extra` are resized to the fluid's length (`extra` to 0 unless
-/// [`needs_extra`]) and overwritten.
+/// [`needs_extra`]) and overwritten; `lm` receives the renormalisation matrices (empty
+/// unless `c.renormalised`), which the wall pairs use too.
 #[allow(clippy::too_many_arguments)]
 pub fn all_pairs<K: Kernel>(
     pool: Option<&rayon::ThreadPool>,
@@ -636,6 +688,7 @@ pub fn all_pairs<K: Kernel>(
     tau: &[[f64; 3]],
     core: &mut Vec<PairCore>,
     extra: &mut Vec<PairExtra>,
+    lm: &mut Vec<[f64; 3]>,
 ) {
     use rayon::prelude::*;
     let n = f.len();
@@ -651,11 +704,12 @@ pub fn all_pairs<K: Kernel>(
     } else {
         Vec::new()
     };
-    let lm = if c.renormalised {
-        renormalisation_matrices(pool, k, c, grid, &f.cell, fstarts, &st, b, bstarts)
+    if c.renormalised {
+        *lm = renormalisation_matrices(pool, k, c, grid, &f.cell, fstarts, &st, b, bstarts);
     } else {
-        Vec::new()
-    };
+        lm.clear();
+    }
+    let lm = &lm[..];
     let ns = strips(grid);
     for phase in 0..2 {
         // the write ranges of this phase's strips are disjoint: split the arrays along them
@@ -684,11 +738,11 @@ pub fn all_pairs<K: Kernel>(
             let cell = &f.cell;
             if ee.is_empty() {
                 strip_pairs::<K, false>(
-                    k, c, grid, cell, fstarts, tau, &st, &grad, &lm, own, lo, cc, ee,
+                    k, c, grid, cell, fstarts, tau, &st, &grad, lm, own, lo, cc, ee,
                 )
             } else {
                 strip_pairs::<K, true>(
-                    k, c, grid, cell, fstarts, tau, &st, &grad, &lm, own, lo, cc, ee,
+                    k, c, grid, cell, fstarts, tau, &st, &grad, lm, own, lo, cc, ee,
                 )
             }
         };
@@ -783,6 +837,7 @@ mod tests {
             tau,
             &mut core,
             &mut extra,
+            &mut Vec::new(),
         );
         (core, extra)
     }
@@ -848,6 +903,8 @@ mod tests {
             sps: true,
             renormalised: false,
             renormalisation_weight: 1.0,
+            renormalisation_floor: 0.0,
+            renormalisation_wall_fraction: f64::INFINITY,
             boundary: BoundaryKind::Dynamic,
             lj_d: 0.0,
             nt_beta: 0.0,
@@ -1105,6 +1162,42 @@ mod tests {
     }
 
     #[test]
+    fn clamped_inverse_is_the_inverse_above_the_floor_and_caps_the_stretch_below() {
+        // above the floor: the exact inverse (M M^-1 = I)
+        let m = [1.3, 0.2, 0.7];
+        let i = clamped_inverse(m, 0.5);
+        let p = [
+            m[0] * i[0] + m[1] * i[1],
+            m[0] * i[1] + m[1] * i[2],
+            m[1] * i[1] + m[2] * i[2],
+        ];
+        assert!((p[0] - 1.0).abs() < 1e-14 && p[1].abs() < 1e-14 && (p[2] - 1.0).abs() < 1e-14);
+        // a rotated diag(1.2, 0.1): the eigenvector of 1.2 keeps 1/1.2, the other gets 1/0.5
+        for t in [0.0f64, 0.3, 1.1, -0.7, std::f64::consts::FRAC_PI_2] {
+            let (c, s) = (t.cos(), t.sin());
+            let (l1, l2) = (1.2, 0.1);
+            let m = [
+                l1 * c * c + l2 * s * s,
+                (l1 - l2) * c * s,
+                l1 * s * s + l2 * c * c,
+            ];
+            let i = clamped_inverse(m, 0.5);
+            let (j1, j2) = (1.0 / 1.2, 2.0);
+            let e = [
+                j1 * c * c + j2 * s * s,
+                (j1 - j2) * c * s,
+                j1 * s * s + j2 * c * c,
+            ];
+            for k in 0..3 {
+                assert!((i[k] - e[k]).abs() < 1e-12, "t {t}: {i:?} against {e:?}");
+            }
+        }
+        // both under the floor: (1/floor) I
+        let i = clamped_inverse([0.2, 0.05, 0.1], 0.5);
+        assert!((i[0] - 2.0).abs() < 1e-12 && i[1].abs() < 1e-12 && (i[2] - 2.0).abs() < 1e-12);
+    }
+
+    #[test]
     fn renormalisation_matrix_is_the_identity_inside_and_stretches_the_cut_direction() {
         // a regular lattice: inside, L = I to the lattice's error; on the block's top row
         // (half a support) L_zz is about 2 and L_xx under it; boundary neighbours complete
@@ -1180,5 +1273,36 @@ mod tests {
                 "top {l:?}"
             );
         }
+        // the defaults' floor (0.5) caps every stretch at 2, and their wall taper (0.02)
+        // leaves the rows next to the wall plain and the rows beyond 2h of it as they were
+        let mut d = c.clone();
+        d.renormalisation_floor = 0.5;
+        d.renormalisation_wall_fraction = 0.02;
+        let ld = renormalisation_matrices(None, &k, &d, &grid, &f.cell, &starts, &st, &b, &bstarts);
+        let mut capped = 0;
+        for (i, (l, l0)) in ld.iter().zip(&lm).enumerate() {
+            let z = f.z[i];
+            // the largest eigenvalue of L
+            let (m, r) = (
+                0.5 * (l[0] + l[2]),
+                (0.25 * (l[0] - l[2]).powi(2) + l[1] * l[1]).sqrt(),
+            );
+            assert!(m + r <= 2.0 + 1e-12, "{i}: {l:?}");
+            if z < dp {
+                assert_eq!(*l, [1.0, 0.0, 1.0], "row by the wall {i}");
+            }
+            let (m0, r0) = (
+                0.5 * (l0[0] + l0[2]),
+                (0.25 * (l0[0] - l0[2]).powi(2) + l0[1] * l0[1]).sqrt(),
+            );
+            if z > 3.0 * dp && m0 + r0 <= 2.0 {
+                assert_eq!(l, l0, "{i} beyond 2h of the wall, under the floor's cap");
+            }
+            if m0 + r0 > 2.0 {
+                capped += 1;
+            }
+        }
+        // the block's corners and some of its edges are capped
+        assert!(capped >= 4, "{capped} capped");
     }
 }

@@ -26,6 +26,20 @@
 //! boundary particles, pressure forces plus the wall particles' compressive energy change by
 //! exactly this much (the pair terms at `v_a` cancel between the fluid's kinetic and
 //! compressive energy and the wall's compressive energy), so `E - W_walls` is conserved.
+//!
+//! With `gradient_correction = renormalised` the fluid particle's side of a dynamic wall pair
+//! uses its renormalisation matrix like its fluid pairs ([`super::pairs`]): continuity
+//! `m_b v_ab . L_a grad_a W_ab` and force `-m_b (P_a/rho_a^2 L_a + P_b/rho_b^2 + Pi_ab)
+//! grad_a W_ab`, while the wall particle's continuity stays plain. The P_a part's work is
+//! then the fluid's compressive energy change and the P_b part's the wall's, as above, so the
+//! balance holds term by term (unit test
+//! `the_rates_book_every_watt_with_moving_dynamic_walls_renormalised_or_not`). Without it a
+//! particle whose support the free surface cuts over a wall (a thin swash) had its fluid
+//! pairs' vertical forces stretched by `L_zz` and the wall's repulsion not: Synolakis' case
+//! at weight 0.5 put a swash particle through the bed at 4.47 s (session 18). The wall power
+//! uses the wall pairs' own artificial viscosity (`alpha c0` times `visco_bound_factor`):
+//! before session 19 it used the fluid's, which overstated the paddle's work in the wave
+//! cases (their `visco_bound_factor` is 0) by the viscous force it does not exert.
 
 use super::Tait;
 use crate::sph::ParticleSet;
@@ -82,6 +96,11 @@ pub struct Constants {
     pub renormalised: bool,
     /// The renormalisation's weight beta, `L = I + beta (M^-1 - I)` (1: the full correction).
     pub renormalisation_weight: f64,
+    /// The smallest eigenvalue of M inverted as it is (smaller ones are raised to it).
+    pub renormalisation_floor: f64,
+    /// The walls' kernel volume fraction `B_a = sum_wall V_b W_ab` at which the weight has
+    /// tapered to zero (`beta (1 - B_a/B_off)`, clamped; infinite: no taper).
+    pub renormalisation_wall_fraction: f64,
     /// Wall model.
     pub boundary: BoundaryKind,
     /// Lennard-Jones strength D, m^2/s^2.
@@ -142,6 +161,7 @@ pub fn fluid_rate<K: Kernel>(
     f: &ParticleSet,
     core: &PairCore,
     extra: Option<&PairExtra>,
+    l: Option<&[f64; 3]>,
     b: &ParticleSet,
     bstarts: &[u32],
 ) -> FluidRate {
@@ -166,6 +186,11 @@ pub fn fluid_rate<K: Kernel>(
     let fric = c.friction_k > 0.0;
     let (mut fb, mut fn_x, mut fn_z) = (0.0, 0.0, 0.0);
     let lone = core.neighbours == 0;
+    // the particle's renormalisation matrix [L_xx, L_xz, L_zz] (the identity unless
+    // gradient_correction = renormalised): its wall pairs' continuity and the P_a part of
+    // their pressure force use L_a grad_a W like its fluid pairs (see below)
+    let la = l.copied().unwrap_or([1.0, 0.0, 1.0]);
+    let renorm = l.is_some();
 
     // boundary neighbours
     if !b.is_empty() {
@@ -208,8 +233,8 @@ pub fn fluid_rate<K: Kernel>(
                         let r = r2.sqrt();
                         let fac = k.grad_factor(r);
                         let rj = b.rho[j];
-                        drho += vr * fac;
-                        let mut pij = pti + b.pt[j];
+                        // renormalised, P_a/rho_a^2 enters with L_a below
+                        let mut pij = if renorm { b.pt[j] } else { pti + b.pt[j] };
                         if vr < 0.0 {
                             let pi = -c.alpha_c0_bound * h * vr * inv * 2.0 / (ri + rj);
                             pij += pi;
@@ -219,8 +244,20 @@ pub fn fluid_rate<K: Kernel>(
                         if s > sig {
                             sig = s;
                         }
-                        ax -= pij * fac * dx;
-                        az -= pij * fac * dz;
+                        if renorm {
+                            // continuity m_b v_ab . L_a grad_a W and the force -m_b (P_a/rho_a^2
+                            // L_a + P_b/rho_b^2 + Pi_ab) grad_a W: with the wall's own
+                            // continuity plain, the pair's work is the two compressive
+                            // energies' change plus the wall power (module doc)
+                            let (lx, lz) = (la[0] * dx + la[1] * dz, la[1] * dx + la[2] * dz);
+                            drho += (du * lx + dw * lz) * fac;
+                            ax -= (pti * lx + pij * dx) * fac;
+                            az -= (pti * lz + pij * dz) * fac;
+                        } else {
+                            drho += vr * fac;
+                            ax -= pij * fac * dx;
+                            az -= pij * fac * dz;
+                        }
                         if laminar {
                             let kf = 4.0 * c.nu * fac * r2 / ((ri + rj) * (r2 + eta2));
                             ax += kf * du;
@@ -352,6 +389,7 @@ pub fn wall_power<K: Kernel>(
     b: &ParticleSet,
     f: &ParticleSet,
     fstarts: &[u32],
+    lm: &[[f64; 3]],
 ) -> f64 {
     let h = c.h;
     let mut total = 0.0;
@@ -377,11 +415,24 @@ pub fn wall_power<K: Kernel>(
                     BoundaryKind::Dynamic => {
                         let fac = k.grad_factor(r2.sqrt());
                         let (ri, rj) = (f.rho[a], b.rho[j]);
-                        let mut pij = f.pt[a] + b.pt[j];
+                        let la = lm.get(a);
+                        let mut pij = if la.is_some() {
+                            b.pt[j]
+                        } else {
+                            f.pt[a] + b.pt[j]
+                        };
                         if vr < 0.0 {
-                            pij += -c.alpha_c0 * h * vr * inv * 2.0 / (ri + rj);
+                            pij += -c.alpha_c0_bound * h * vr * inv * 2.0 / (ri + rj);
                         }
-                        let (mut ax, mut az) = (-pij * fac * dx, -pij * fac * dz);
+                        let (mut ax, mut az) = match la {
+                            // the P_a part with the fluid particle's L_a (as in fluid_rate)
+                            Some(l) => {
+                                let (lx, lz) = (l[0] * dx + l[1] * dz, l[1] * dx + l[2] * dz);
+                                let pa = f.pt[a];
+                                (-(pa * lx + pij * dx) * fac, -(pa * lz + pij * dz) * fac)
+                            }
+                            None => (-pij * fac * dx, -pij * fac * dz),
+                        };
                         if c.nu > 0.0 {
                             let kf = 4.0 * c.nu * fac * r2 / ((ri + rj) * (r2 + c.eta2));
                             ax += kf * du;
@@ -590,6 +641,115 @@ mod tests {
             .map(|i| m * (c.fluid.az[i] - d.fluid.az[i]))
             .sum();
         assert!(fz.abs() < 1e-9 * law.abs(), "normal friction {fz}");
+    }
+
+    /// Water in a tank whose left wall moves (dynamic walls; artificial viscosity at the
+    /// walls scaled by `visco_bound_factor`), positions jittered, velocities and densities
+    /// varied, plain or renormalised at weight `beta`: the world after one evaluation.
+    fn piston_tank(renormalised: bool, beta: f64, visco_bound_factor: f64) -> SphWorld {
+        let dp = 0.01;
+        let (length, depth) = (0.3, 0.15);
+        let params = SphParams {
+            dp_m: dp,
+            h_over_dp: 1.5,
+            visco_bound_factor,
+            gradient_correction: renormalised,
+            gradient_correction_weight: beta,
+            threads: 1,
+            ..SphParams::default()
+        };
+        let mut fluid = crate::sph::ParticleSet::default();
+        fill_rect(&mut fluid, 0.0, length, 0.0, depth, dp, |_, _| 1000.0);
+        // a fixed jitter of a tenth of the spacing, smooth velocities, a density ripple
+        for i in 0..fluid.len() {
+            let s = i as f64;
+            fluid.x[i] += 0.1 * dp * (1.7 * s).sin();
+            fluid.z[i] += 0.1 * dp * (2.3 * s).cos();
+            let (x, z) = (fluid.x[i], fluid.z[i]);
+            fluid.u[i] = 0.3 * (7.0 * x).cos() * (5.0 * z).sin() + 0.1;
+            fluid.w[i] = -0.2 * (4.0 * x).sin() * (9.0 * z).cos();
+            fluid.rho[i] = 1000.0 + 1.5 * (11.0 * x + 3.0 * z).sin() + 1.0;
+        }
+        let mut bound = crate::sph::ParticleSet::default();
+        let nl = crate::sph::cases::wall_layers(&params);
+        let ext = nl as f64 * dp;
+        let rho = |x: f64, z: f64| 1000.0 + 0.8 * (5.0 * x - 13.0 * z).cos() + 0.5;
+        add_wall_line(
+            &mut bound,
+            [-ext, 0.0],
+            [length + ext, 0.0],
+            [0.0, 1.0],
+            nl,
+            dp,
+            0,
+            rho,
+        );
+        add_wall_line(
+            &mut bound,
+            [0.0, 0.0],
+            [0.0, 0.25],
+            [1.0, 0.0],
+            nl,
+            dp,
+            1,
+            rho,
+        );
+        add_wall_line(
+            &mut bound,
+            [length, 0.25],
+            [length, 0.0],
+            [-1.0, 0.0],
+            nl,
+            dp,
+            0,
+            rho,
+        );
+        finish_ids(&fluid, &mut bound);
+        let motion = crate::sph::boundary::Translation::new(|t| [0.25 * t, 0.0], |_| [0.25, 0.0]);
+        let dom = [-0.1, length + 0.1, -0.1, 0.4];
+        let mut w = SphWorld::new(params, fluid, bound, dom, 20.0, vec![Box::new(motion)]).unwrap();
+        w.move_boundaries(0.0);
+        w.sort();
+        w
+    }
+
+    #[test]
+    fn the_rates_book_every_watt_with_moving_dynamic_walls_renormalised_or_not() {
+        // d/dt (kinetic + gravitational + fluid and wall compressive) + dissipation = the
+        // power of the moving wall's forces on the fluid, term by term of one evaluation: the
+        // wall pairs' forces must be the ones their continuity books (renormalised, the
+        // fluid particle's L_a on both), and the wall power must use the wall pairs' own
+        // artificial viscosity (alpha c0 times visco_bound_factor)
+        for (renormalised, beta, vbf) in [
+            (false, 1.0, 1.0),
+            (false, 1.0, 0.0),
+            (true, 1.0, 1.0),
+            (true, 0.5, 0.0),
+        ] {
+            let mut w = piston_tank(renormalised, beta, vbf);
+            let s = w.eval();
+            let m = w.consts.mass;
+            let g = w.consts.g;
+            let (f, b) = (&w.fluid, &w.bound);
+            let mut terms = [0.0f64; 3];
+            for i in 0..f.len() {
+                terms[0] += m * (f.u[i] * (f.ax[i] - g[0]) + f.w[i] * (f.az[i] - g[1]));
+                terms[1] += m * f.pt[i] * f.drho[i];
+            }
+            for i in 0..b.len() {
+                terms[2] += m * b.pt[i] * b.drho[i];
+            }
+            let balance = terms.iter().sum::<f64>() + s.loss_w - s.wall_power_w;
+            let scale = terms.iter().map(|t| t.abs()).sum::<f64>() + s.loss_w.abs();
+            assert!(s.wall_power_w.abs() > 1e-3 * scale, "{s:?}");
+            assert!(
+                balance.abs() < 1e-10 * scale,
+                "renormalised {renormalised} beta {beta} vbf {vbf}: {terms:?} loss {} wall {} \
+                 -> {balance:e} of {scale:e}",
+                s.loss_w,
+                s.wall_power_w
+            );
+        }
     }
 
     #[test]
