@@ -611,18 +611,38 @@ fn issue_6_renormalised_swash_stays_on_the_bed() {
         ("gradient_correction", "renormalised"),
         ("gradient_correction_weight", "0.5"),
     ];
-    let mut now = case("synolakis", &base);
-    run_case(&mut now);
-    let n_now = inside_the_bed(&now, toe(&now));
+    // inside the bed at the end, by the bed's wall particles, and the run's own penetration
+    // diagnostic (diagnostics.csv `penetrated`, its most at any output)
+    let go = |kv: &[(&str, &str)]| -> (usize, f64) {
+        let mut c = case("synolakis", kv);
+        let s = run(
+            &mut c,
+            &RunOptions {
+                out_dir: None,
+                progress: false,
+            },
+            None,
+        )
+        .expect("run");
+        let most = s.state.diag.iter().map(|r| r[4]).fold(0.0, f64::max);
+        (inside_the_bed(&c, toe(&c)), most)
+    };
+    let (n_now, d_now) = go(&base);
     let mut old_kv = base.to_vec();
     old_kv.extend([
         ("gradient_correction_floor", "0"),
         ("gradient_correction_wall_fraction", "inf"),
     ]);
-    let mut old = case("synolakis", &old_kv);
-    run_case(&mut old);
-    let n_old = inside_the_bed(&old, toe(&old));
-    eprintln!("swash particles inside the bed at 3.2 s: {n_now} (session 18's form: {n_old})");
+    let (n_old, d_old) = go(&old_kv);
+    eprintln!(
+        "swash particles inside the bed at 3.2 s: {n_now} (session 18's form: {n_old}); \
+         penetrated at most {d_now} ({d_old})"
+    );
     assert_eq!(n_now, 0, "inside the bed");
+    assert_eq!(d_now, 0.0, "penetrated");
     assert!(n_old >= 3, "session 18's form: {n_old} inside the bed");
+    assert!(
+        d_old >= 3.0,
+        "session 18's form: penetrated at most {d_old}"
+    );
 }
