@@ -25,6 +25,19 @@ fn beach_probe(c: &Case) -> BeachProbe {
     synolakis_probe(c).beach
 }
 
+/// Run a case without output or progress bar.
+fn run_quiet(c: &mut Case) -> surfbreak::sph::RunSummary {
+    run(
+        c,
+        &RunOptions {
+            out_dir: None,
+            progress: false,
+        },
+        None,
+    )
+    .expect("run")
+}
+
 /// Run a case without output; its probe rows and breaking summary.
 fn run_case(
     c: &mut Case,
@@ -33,15 +46,7 @@ fn run_case(
     BreakingSummary,
     serde_json::Map<String, serde_json::Value>,
 ) {
-    let s = run(
-        c,
-        &RunOptions {
-            out_dir: None,
-            progress: false,
-        },
-        None,
-    )
-    .expect("run");
+    let s = run_quiet(c);
     let p = beach_probe(c);
     let rows = s.state.probe.clone();
     let sum = p.tracker.summary(&rows);
@@ -390,15 +395,7 @@ fn train_beach_15(
             ("threads", threads),
         ],
     );
-    let s = run(
-        &mut c,
-        &RunOptions {
-            out_dir: None,
-            progress: false,
-        },
-        None,
-    )
-    .expect("run");
+    let s = run_quiet(&mut c);
     let m = s.scalars;
     eprintln!(
         "train on 1:15, {per_height} per height: {}",
@@ -615,15 +612,7 @@ fn issue_6_renormalised_swash_stays_on_the_bed() {
     // diagnostic (diagnostics.csv `penetrated`, its most at any output)
     let go = |kv: &[(&str, &str)]| -> (usize, f64) {
         let mut c = case("synolakis", kv);
-        let s = run(
-            &mut c,
-            &RunOptions {
-                out_dir: None,
-                progress: false,
-            },
-            None,
-        )
-        .expect("run");
+        let s = run_quiet(&mut c);
         let most = s.state.diag.iter().map(|r| r[4]).fold(0.0, f64::max);
         (inside_the_bed(&c, toe(&c)), most)
     };

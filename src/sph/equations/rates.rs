@@ -671,39 +671,17 @@ mod tests {
             fluid.rho[i] = 1000.0 + 1.5 * (11.0 * x + 3.0 * z).sin() + 1.0;
         }
         let mut bound = crate::sph::ParticleSet::default();
-        let nl = crate::sph::cases::wall_layers(&params);
-        let ext = nl as f64 * dp;
-        let rho = |x: f64, z: f64| 1000.0 + 0.8 * (5.0 * x - 13.0 * z).cos() + 0.5;
-        add_wall_line(
-            &mut bound,
-            [-ext, 0.0],
-            [length + ext, 0.0],
-            [0.0, 1.0],
-            nl,
-            dp,
-            0,
-            rho,
-        );
-        add_wall_line(
-            &mut bound,
-            [0.0, 0.0],
-            [0.0, 0.25],
-            [1.0, 0.0],
-            nl,
-            dp,
-            1,
-            rho,
-        );
-        add_wall_line(
-            &mut bound,
-            [length, 0.25],
-            [length, 0.0],
-            [-1.0, 0.0],
-            nl,
-            dp,
-            0,
-            rho,
-        );
+        // the tank's walls (to z = 0.25 m), the left one moving (group 1), the wall
+        // densities varied
+        let eos = crate::sph::Tait::new(1000.0, 20.0);
+        crate::sph::cases::tank(&mut bound, &params, &eos, length, 0.25, depth);
+        for i in 0..bound.len() {
+            let (x, z) = (bound.x[i], bound.z[i]);
+            bound.rho[i] = 1000.0 + 0.8 * (5.0 * x - 13.0 * z).cos() + 0.5;
+            if x < 0.0 && z > 0.0 {
+                bound.group[i] = 1;
+            }
+        }
         finish_ids(&fluid, &mut bound);
         let motion = crate::sph::boundary::Translation::new(|t| [0.25 * t, 0.0], |_| [0.25, 0.0]);
         let dom = [-0.1, length + 0.1, -0.1, 0.4];
