@@ -84,6 +84,7 @@
 //! | 20, re-run (s19) | 9,196 | extrapolated, 0.003 | 0.0138 | 0.0264 | 0.529 (-2.9 %) | 170 s |
 //! | 20, renormalised 0.5 (s19) | 9,196 | extrapolated, 0.003 | 0.0117 | 0.0252 | 0.559 (+2.6 %) | 281 s |
 //! | 25, renormalised 0.5 (s19) | 14,369 | extrapolated, 0.003 | 0.0100 | 0.0383 | 0.581 (+6.6 %) | 522 s |
+//! | 30, renormalised 0.5 (s19) | 20,693 | extrapolated, 0.003 | 0.0105 | 0.0338 | 0.526 (-3.6 %) | 889 s |
 //! | 10 | 2,297 | continuity, 0 (h = 2 dp) | 0.019 | 0.041 | 0.182 | 67 s |
 //! | 15 | 5,171 | continuity, 0 | 0.017 | 0.026 | 0.425 | 180-230 s |
 //! | 20 | 9,196 | continuity, 0 | 0.013 | 0.030 | 0.533 (-2.3 %) | 507 s |
@@ -108,10 +109,13 @@
 //! a resolution step of that size can be said to show.)
 //! (Session 19, "renormalised 0.5": `gradient_correction = renormalised`,
 //! `gradient_correction_weight = 0.5` with the option's floor and wall taper,
-//! [`crate::sph::equations::pairs`]; bed layer 1.05 and 0.96. Session 18's form of the option,
+//! [`crate::sph::equations::pairs`]; bed layer 1.05, 0.96 and 0.97. The run-up at d/25 and
+//! d/30 is 10 % apart (+6.6 and -3.6 % of the lab's), so with the option the convergence
+//! test's 5 % between them would fail, where the plain scheme's are 0.9 % apart. Session 18's form of the option,
 //! without the two, diverged at d/20 at 3.2-4.5 s with swash particles through the bed. The
 //! t* = 15 profile comes nearer the lab's and the t* = 20 one does not: at d/25 it is further
-//! off than the plain scheme's 0.034 d, the taller shoaling crest of finer runs (below) being
+//! off than the plain scheme's 0.034 d (at d/30 a little nearer, 0.0338 against 0.037 d, still
+//! over 0.03 d), the taller shoaling crest of finer runs (below) being
 //! kept better still.)
 //! (Continuity rows to d/25: session 4, re-run at d/20 and d/25 in session 9 to the same
 //! numbers. Session 4 also measured h = 2 dp and the bed viscosity `visco_bound_factor = 1`
