@@ -111,7 +111,10 @@
 //! `gradient_correction_weight = 0.5` with the option's floor and wall taper,
 //! [`crate::sph::equations::pairs`]; bed layer 1.05, 0.96 and 0.97. The run-up at d/25 and
 //! d/30 is 10 % apart (+6.6 and -3.6 % of the lab's), so with the option the convergence
-//! test's 5 % between them would fail, where the plain scheme's are 0.9 % apart. Session 18's form of the option,
+//! test's 5 % between them would fail, where the plain scheme's are 0.9 % apart; but the
+//! run-up is noise at that level: with the wall taper moved from 0.02 to 0.0201 (a change
+//! the profiles do not see: 0.0100 / 0.0385 d at d/25, 0.0105 / 0.0345 d at d/30) it is -4.2 %
+//! at d/25 and -2.1 % at d/30, 2.1 % apart. Session 18's form of the option,
 //! without the two, diverged at d/20 at 3.2-4.5 s with swash particles through the bed. The
 //! t* = 15 profile comes nearer the lab's and the t* = 20 one does not: at d/25 it is further
 //! off than the plain scheme's 0.034 d (at d/30 a little nearer, 0.0338 against 0.037 d, still
