@@ -26,8 +26,9 @@
 //! With `gradient_correction = renormalised` (`Constants::renormalised`) the fluid pairs'
 //! continuity and pressure force use each particle's renormalised kernel gradient `L_a grad_a
 //! W_ab`, `L_a = I + beta (M_a^-1 - I)`, `M_a = sum_b V_b (x_b - x_a) (x) grad_a W_ab` over
-//! the fluid and wall neighbours (Bonet and Lok 1999; `renormalisation_matrices`, a gather
-//! pass before the pairs): `d rho_a/dt = sum_b m_b v_ab . L_a grad_a W_ab` is exact for a
+//! the fluid and wall neighbours (Bonet and Lok 1999; `renormalisation_matrices`, a pass of
+//! its own before the pairs, over the same strips with each fluid pair once, the walls' part
+//! gathered per particle): `d rho_a/dt = sum_b m_b v_ab . L_a grad_a W_ab` is exact for a
 //! linear velocity field at full weight, the free surface included, and the force `-sum_b
 //! m_b (P_a/rho_a^2 L_a + P_b/rho_b^2 L_b) grad_a W_ab` is the one whose work is that
 //! continuity's compressive energy (the pair stays antisymmetric: linear momentum is kept,
@@ -50,7 +51,12 @@
 //! 3.2-4.5 s); with them none do and d/20 and d/25 run to the end (tests/sph_beaches.rs
 //! `issue_6_renormalised_swash_stays_on_the_bed`; the numbers in `sph::cases::synolakis`).
 //! The cnoidal channel is unchanged by them within its band (H/h 0.4: [0.975, 1.007]
-//! against [0.980, 1.007] without).
+//! against [0.980, 1.007] without). Cost (session 20, `--bench` on the cnoidal channel at
+//! H/h 0.4, 10,700 particles, h = 2.5 dp, 200 steps, 1 thread, best of 2 alternating): plain
+//! 1.06-1.12 M particle-steps/s; renormalised with M gathered per particle (each pair from
+//! both sides) 0.574 M, 1.86 times the plain cost; with M summed over the strips, each pair
+//! once, 0.698 M, 1.6 times. The wave cases default to it since session 20
+//! ([`crate::sph::cases::wave_defaults`]).
 //!
 //! Determinism: the sorted particles are cut into strips of [`STRIP_ROWS`] cell rows. A strip
 //! writes to its own particles and to the first row of the next strip (a pair's second
@@ -456,8 +462,11 @@ fn density_gradients<K: Kernel>(
 /// support its zz part falls first (module doc). The identity where the determinant of M is
 /// under [`RENORMALISATION_MIN_DET`] (a droplet, a particle with neighbours on one side only).
 /// Boundary neighbours count, so that next to a wall, whose particles complete the support,
-/// the fluid pairs are not corrected for the part the wall pairs supply. Gathered per
-/// particle in the sorted order, so the numbers do not depend on the thread count.
+/// the fluid pairs are not corrected for the part the wall pairs supply. The fluid part is
+/// summed over the strips with each pair once ([`strip_moments`]: a pair's `r r^T F` is the
+/// same from either side, only the volume differs), the wall part gathered per particle; the
+/// orders are fixed by the strips and the sorted order, so the numbers do not depend on the
+/// thread count.
 #[allow(clippy::too_many_arguments)]
 fn renormalisation_matrices<K: Kernel>(
     pool: Option<&rayon::ThreadPool>,
@@ -470,20 +479,24 @@ fn renormalisation_matrices<K: Kernel>(
     b: &ParticleSet,
     bstarts: &[u32],
 ) -> Vec<[f64; 3]> {
+    use rayon::prelude::*;
     let s2 = c.support2;
     let beta = c.renormalisation_weight;
-    let one = |nb: &mut Neighbours, i: usize| -> [f64; 3] {
-        let si = &st[i];
-        let ranges = grid.block(cell[i], fstarts);
-        let n = nb.collect(k, s2, si, st, &ranges);
-        // m = sum V (-F) r r^T, r = x_a - x_b
-        let (mut mxx, mut mxz, mut mzz) = (0.0, 0.0, 0.0);
-        for (nc, &(_, fac)) in nb.near[..n].iter().zip(&nb.rf[..n]) {
-            let w = -fac * st[nc.j].inv_rho;
-            mxx += w * nc.dx * nc.dx;
-            mxz += w * nc.dx * nc.dz;
-            mzz += w * nc.dz * nc.dz;
+    // m = sum V (-F) r r^T, r = x_a - x_b, over the fluid pairs
+    let mut moments = vec![[0.0f64; 3]; st.len()];
+    for phase in 0..2 {
+        let jobs = strip_jobs(grid, fstarts, phase, &mut moments);
+        let run = |(own, lo, out): ([usize; 2], usize, &mut [[f64; 3]])| {
+            strip_moments(k, s2, grid, cell, fstarts, st, own, lo, out)
+        };
+        match pool {
+            None => jobs.into_iter().for_each(run),
+            Some(p) => p.install(|| jobs.into_par_iter().for_each(run)),
         }
+    }
+    let one = |_: &mut Neighbours, i: usize| -> [f64; 3] {
+        let si = &st[i];
+        let [mut mxx, mut mxz, mut mzz] = moments[i];
         // the walls' kernel volume fraction B = sum_wall V_b W_ab (0 beyond 2h of the wall)
         let mut bw = 0.0;
         if !b.is_empty() {
@@ -523,6 +536,86 @@ fn renormalisation_matrices<K: Kernel>(
         ]
     };
     per_particle(pool, st.len(), one)
+}
+
+/// Add the fluid pairs' moment sums `sum_b V_b (-F) r r^T` (as `[xx, xz, zz]`, the volume
+/// `1/rho`: the mass is applied by the caller) of strip `own`'s particles to `out`, which
+/// holds the strip's write range starting at index `lo`; each pair once, with the neighbours
+/// after the particle in the sorted order, as [`strip_pairs`].
+#[allow(clippy::too_many_arguments)]
+fn strip_moments<K: Kernel>(
+    k: &K,
+    s2: f64,
+    grid: &CellGrid,
+    cell: &[u32],
+    fstarts: &[u32],
+    st: &[State],
+    own: [usize; 2],
+    lo: usize,
+    out: &mut [[f64; 3]],
+) {
+    let mut nb = Neighbours::default();
+    for i in own[0]..own[1] {
+        let si = &st[i];
+        let mut ranges = grid.block(cell[i], fstarts);
+        for r in ranges.iter_mut() {
+            r.0 = r.0.max(i + 1).min(r.1);
+        }
+        let n = nb.collect(k, s2, si, st, &ranges);
+        let mut acc = [0.0f64; 3];
+        for (nc, &(_, fac)) in nb.near[..n].iter().zip(&nb.rf[..n]) {
+            let (xx, xz, zz) = (
+                -fac * nc.dx * nc.dx,
+                -fac * nc.dx * nc.dz,
+                -fac * nc.dz * nc.dz,
+            );
+            let vb = st[nc.j].inv_rho;
+            acc[0] += vb * xx;
+            acc[1] += vb * xz;
+            acc[2] += vb * zz;
+            let o = &mut out[nc.j - lo];
+            o[0] += si.inv_rho * xx;
+            o[1] += si.inv_rho * xz;
+            o[2] += si.inv_rho * zz;
+        }
+        let o = &mut out[i - lo];
+        o[0] += acc[0];
+        o[1] += acc[1];
+        o[2] += acc[2];
+    }
+}
+
+/// The strips of one phase (`phase` 0: the even strips, 1: the odd ones) with the part of
+/// `data` (indexed like the fluid) each writes: `(own, lo, slice)`, the strip's particles,
+/// the first index of its write range and that range of `data`. The write ranges of a
+/// phase's strips are disjoint, so the jobs may run at once. With `data` empty every slice
+/// is empty (the optional sums of [`all_pairs`]).
+fn strip_jobs<'a, T>(
+    grid: &CellGrid,
+    fstarts: &[u32],
+    phase: usize,
+    data: &'a mut [T],
+) -> Vec<([usize; 2], usize, &'a mut [T])> {
+    let empty = data.is_empty();
+    let mut jobs = Vec::new();
+    let mut rest = data;
+    let mut base = 0;
+    for s in (phase..strips(grid)).step_by(2) {
+        let (own, write) = strip_ranges(grid, fstarts, s);
+        if own[0] == own[1] {
+            continue;
+        }
+        if empty {
+            jobs.push((own, write[0], &mut [][..]));
+            continue;
+        }
+        let (_, tail) = std::mem::take(&mut rest).split_at_mut(write[0] - base);
+        let (mine, tail) = tail.split_at_mut(write[1] - write[0]);
+        jobs.push((own, write[0], mine));
+        rest = tail;
+        base = write[1];
+    }
+    jobs
 }
 
 /// Whether the optional sums are needed.
@@ -710,30 +803,12 @@ pub fn all_pairs<K: Kernel>(
         lm.clear();
     }
     let lm = &lm[..];
-    let ns = strips(grid);
     for phase in 0..2 {
-        // the write ranges of this phase's strips are disjoint: split the arrays along them
-        let mut jobs = Vec::new();
-        let (mut rest_c, mut rest_e) = (&mut core[..], &mut extra[..]);
-        let mut base = 0;
-        for s in (phase..ns).step_by(2) {
-            let (own, write) = strip_ranges(grid, fstarts, s);
-            if own[0] == own[1] {
-                continue;
-            }
-            let (_, tail_c) = rest_c.split_at_mut(write[0] - base);
-            let (mine_c, tail_c) = tail_c.split_at_mut(write[1] - write[0]);
-            let (mine_e, tail_e) = if rest_e.is_empty() {
-                (&mut [][..], rest_e)
-            } else {
-                let (_, t) = rest_e.split_at_mut(write[0] - base);
-                t.split_at_mut(write[1] - write[0])
-            };
-            jobs.push((own, write[0], mine_c, mine_e));
-            rest_c = tail_c;
-            rest_e = tail_e;
-            base = write[1];
-        }
+        let jobs: Vec<_> = strip_jobs(grid, fstarts, phase, &mut core[..])
+            .into_iter()
+            .zip(strip_jobs(grid, fstarts, phase, &mut extra[..]))
+            .map(|((own, lo, cc), (_, _, ee))| (own, lo, cc, ee))
+            .collect();
         let run = |(own, lo, cc, ee): ([usize; 2], usize, &mut [PairCore], &mut [PairExtra])| {
             let cell = &f.cell;
             if ee.is_empty() {
@@ -944,6 +1019,28 @@ mod tests {
             } else {
                 Vec::new()
             };
+            // the strips' moment sums against each particle's brute-force gather of M
+            for (i, l) in lm.iter().enumerate() {
+                let mut m = [0.0f64; 3];
+                for j in 0..f.len() {
+                    let mut dx = f.x[i] - f.x[j];
+                    if grid.is_periodic_x() {
+                        dx -= grid.period_x_m * (dx / grid.period_x_m).round();
+                    }
+                    let dz = f.z[i] - f.z[j];
+                    let r2 = dx * dx + dz * dz;
+                    if i != j && r2 < c.support2 {
+                        let w = -k.grad_factor(r2.sqrt()) * c.mass / f.rho[j];
+                        m = [m[0] + w * dx * dx, m[1] + w * dx * dz, m[2] + w * dz * dz];
+                    }
+                }
+                let e = clamped_inverse(m, c.renormalisation_floor);
+                let scale = e[0].abs().max(e[2].abs());
+                assert!(
+                    (0..3).all(|q| (l[q] - e[q]).abs() < 1e-12 * scale),
+                    "{i}: {l:?} {e:?}"
+                );
+            }
             let (gc, ge) = gather(&k, &c, &grid, &f, &tau, &[], &lm);
             let (core, extra) = no_walls(None, &k, &c, &grid, &f, &starts, &tau);
             let scale_a = gc.iter().map(|r| r.ax.abs()).fold(0.0, f64::max);
