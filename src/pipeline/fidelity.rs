@@ -1,10 +1,10 @@
 //! Fidelity presets: one knob that sets resolution and output rate for every stage.
 //!
-//! | preset | grid (refraction) cell | profile spacing | SPH particles per wave height | SPH output every | kernel | h / dp | CFL |
-//! |---|---|---|---|---|---|---|---|
-//! | draft | 20 m | 2 m | 4 | 0.5 s | wendland-c2 | 2 | 0.4 |
-//! | standard | 10 m | 1 m | 10 | 0.25 s | wendland-c2 | 2 | 0.3 |
-//! | fine | 5 m | 0.5 m | 16 | 0.1 s | wendland-c2 | 2 | 0.25 |
+//! | preset | grid (refraction) cell | profile spacing | SPH particles per wave height | SPH output every | kernel | h / dp | CFL | gradients |
+//! |---|---|---|---|---|---|---|---|---|
+//! | draft | 20 m | 2 m | 4 | 0.5 s | wendland-c2 | 2 | 0.4 | plain |
+//! | standard | 10 m | 1 m | 10 | 0.25 s | wendland-c2 | 2 | 0.3 | renormalised, half weight |
+//! | fine | 5 m | 0.5 m | 16 | 0.1 s | wendland-c2 | 2 | 0.25 | renormalised, half weight |
 //!
 //! The refraction field is computed on the site grid's nodes, so the grid cell is the
 //! refraction cell. The study's SWAN profiles came at about 10 m spacing (BRIEF section 3): the
@@ -15,6 +15,12 @@
 //! for the whole study; with 5 per height at 1.5 dp its scenario's swash particle left the
 //! density range at 35 s). An explicit `site.cell_m` in the pipeline file overrides the
 //! preset's cell.
+//!
+//! The gradients: `standard` and `fine` keep the wave cases' renormalised kernel gradients
+//! ([`crate::sph::cases::wave_defaults`]: crests kept to the 5 % band, 1.7 times the
+//! CPU time of the plain scheme); `draft` sets `gradient_correction = none`, the plain
+//! scheme, whose speed is the preset's point (its 4 particles per height are too few for the
+//! correction to be measured: the swash is a film of 1-2 particles).
 
 use serde::{Deserialize, Serialize};
 
@@ -47,6 +53,8 @@ pub struct Preset {
     pub h_over_dp: f64,
     /// CFL factor of the SPH time step (`cfl`, BRIEF eq. 19).
     pub cfl: f64,
+    /// SPH kernel gradients (`gradient_correction`: `none` or `renormalised`).
+    pub gradient_correction: &'static str,
     /// Lowest and highest Mach number targets this preset allows (the speed of sound is
     /// `v_max / mach`, BRIEF eq. 9; Mach <= 0.1 keeps density within about 1 %): the stability
     /// matrix runs both ends.
@@ -87,6 +95,7 @@ impl Fidelity {
                 kernel: "wendland-c2",
                 h_over_dp: 2.0,
                 cfl: 0.4,
+                gradient_correction: "none",
                 mach_range: (0.05, 0.1),
             },
             Fidelity::Standard => Preset {
@@ -97,6 +106,7 @@ impl Fidelity {
                 kernel: "wendland-c2",
                 h_over_dp: 2.0,
                 cfl: 0.3,
+                gradient_correction: "renormalised",
                 mach_range: (0.05, 0.1),
             },
             Fidelity::Fine => Preset {
@@ -107,6 +117,7 @@ impl Fidelity {
                 kernel: "wendland-c2",
                 h_over_dp: 2.0,
                 cfl: 0.25,
+                gradient_correction: "renormalised",
                 mach_range: (0.05, 0.1),
             },
         }
@@ -125,6 +136,10 @@ impl Preset {
             ("kernel".into(), self.kernel.to_string()),
             ("h_over_dp".into(), self.h_over_dp.to_string()),
             ("cfl".into(), self.cfl.to_string()),
+            (
+                "gradient_correction".into(),
+                self.gradient_correction.to_string(),
+            ),
         ]
     }
 }

@@ -135,6 +135,14 @@ fn sph_keys(p: &Preset, dp: f64, t_end: Option<f64>) -> Vec<(String, String)> {
     k
 }
 
+/// [`sph_keys`] for a wave case, with the preset's kernel gradients too (the wave cases
+/// default to the renormalised ones, [`crate::sph::cases::wave_defaults`]; `draft` is plain).
+fn wave_keys(p: &Preset, dp: f64) -> Vec<(String, String)> {
+    let mut k = sph_keys(p, dp, None);
+    k.push(("gradient_correction".into(), p.gradient_correction.into()));
+    k
+}
+
 fn run_case(
     name: &str,
     keys: &[(String, String)],
@@ -383,7 +391,7 @@ pub fn solitary_rows(name: &str, p: &Preset, time_scale: f64) -> Vec<TradeoffRow
         }
     };
     let length = 1.2 * half + travel * h + 1.5 * half;
-    let mut keys = sph_keys(p, dp, None);
+    let mut keys = wave_keys(p, dp);
     for (k, v) in [
         ("depth_m", h),
         ("alpha", alpha),
@@ -474,7 +482,7 @@ pub fn plane_beach_row(name: &str, p: &Preset) -> TradeoffRow {
     let h = WAVE_DEPTH_M;
     let dp = h / (2.0 * p.particles_per_height);
     let r = row(name, "plane-beach", "break point: H_b/h_b vs breaker index");
-    let mut keys = sph_keys(p, dp, None);
+    let mut keys = wave_keys(p, dp);
     for (k, v) in [
         ("depth_m", h),
         ("alpha", BEACH_ALPHA),

@@ -126,11 +126,13 @@ pub struct SphParams {
     pub delta: f64,
     /// Renormalised kernel gradients in the fluid pairs' continuity and pressure force
     /// (Bonet and Lok 1999; [`crate::sph::equations::pairs`]): key `gradient_correction`,
-    /// `none` (default) or `renormalised`.
+    /// `none` (the default here) or `renormalised` (the wave cases' default,
+    /// [`crate::sph::cases::wave_defaults`]).
     pub gradient_correction: bool,
     /// The weight beta of the renormalisation, `L = I + beta (M^-1 - I)` (key
     /// `gradient_correction_weight`, 0 to 1; read only with `gradient_correction =
-    /// renormalised`). Default 1 (Bonet and Lok's full correction).
+    /// renormalised`). Default 1 (Bonet and Lok's full correction); the wave cases' 0.5
+    /// ([`crate::sph::cases::WAVE_GRADIENT_CORRECTION_WEIGHT`]).
     pub gradient_correction_weight: f64,
     /// The smallest eigenvalue of the moment matrix M that the renormalisation inverts as it
     /// is (key `gradient_correction_floor`, 0 to 1): smaller ones are raised to it, so no

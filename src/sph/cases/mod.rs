@@ -404,12 +404,34 @@ pub fn build_case(name: &str, overrides: &[(String, String)]) -> Result<Case, Sp
 /// - `visco_bound_factor = 0`, a free-slip bed: the artificial viscosity (~100 times water's)
 ///   on wall pairs would act as a laminar boundary layer that takes ~20 % of a solitary wave's
 ///   height in 30 depths (Keulegan 1948).
+/// - `gradient_correction = renormalised` at weight [`WAVE_GRADIENT_CORRECTION_WEIGHT`] (0.5),
+///   with the option's eigenvalue floor and wall taper (session 20; `--set
+///   gradient_correction=none` gives the plain scheme back, 1/1.7 of the CPU time). Where the
+///   free surface cuts the kernel the plain continuity reads a divergence-free flow as
+///   compressing (0.20-0.28 of the strain rate in the top rows, session 18), which lowers
+///   crests as they travel. Measured under it against plain (sessions 18-19, CLI runs of the
+///   verification tests' settings): cnoidal channel H/h 0.4 crest samples [0.975, 1.007]
+///   against [0.945, 1.020] (the band is 5 %), H/h 0.2 [0.981, 1.012] against [0.962,
+///   1.006]; solitary tank 94.2 / 97.5 % of H/h 0.4 / 0.2 kept over 30 depths against 92.6 /
+///   95.5 %; Synolakis d/20 RMS 0.0117 / 0.0252 d at t* 15 / 20 against 0.0138 / 0.0264; the
+///   1:15 train and the default site's realistic train plunge as before (lip x 5.103 against
+///   5.075 m, 125.5 against 127.8 m). The fidelity presets keep `draft` plain
+///   ([`crate::pipeline::fidelity`]).
 pub fn wave_defaults(p: &mut SphParams) {
     p.h_over_dp = 2.0;
     p.rho_min_ratio = 0.7;
     p.rho_max_ratio = 1.3;
     p.visco_bound_factor = 0.0;
+    p.gradient_correction = true;
+    p.gradient_correction_weight = WAVE_GRADIENT_CORRECTION_WEIGHT;
 }
+
+/// The renormalisation weight beta of the wave cases ([`wave_defaults`]): half of Bonet and
+/// Lok's correction. Chosen on the cnoidal channel at H/h 0.4 (session 18): the plain
+/// scheme's free-surface continuity bias lowers the crest, the full correction raises it
+/// (1.12 of the start by 4.7 s), 0.25 and 0.5 both keep the interior crests within the
+/// issue's 5 % band ([0.962, 1.010] and [0.980, 1.007]), 0.75 does not ([0.949, 1.135]).
+pub const WAVE_GRADIENT_CORRECTION_WEIGHT: f64 = 0.5;
 
 /// The speed of sound for a case: `c0_m_s` when set, else `v_ref / mach`.
 pub fn sound_speed(params: &SphParams, v_ref_m_s: f64) -> f64 {
