@@ -263,7 +263,12 @@ fn coarse_steep_beach_breaks_and_runs_up() {
     // This coarse run keeps the core's h = 1.5 dp: with the wave cases' h = 2 dp the kernel
     // support (4 dp = 0.05 m) is deeper than the water where this wave should break (~0.04 m),
     // and the front only steepens past 45 degrees one particle from the shoreline (measured,
-    // session 3: H_b/h_b 3.3 at 0.012 m); the resolved runs use 2 dp.
+    // session 3: H_b/h_b 3.3 at 0.012 m); the resolved runs use 2 dp. It keeps the plain
+    // gradients too (the `draft` preset's, for its few particles per height): with the wave
+    // cases' renormalised default (session 20) the front reaches a slope of 0.83 and the run
+    // reads as surging (0.71 at weight 0.25; with the wall taper at 0.05 it breaks, spilling,
+    // slope 1.17), against the plain run's 1.07, spilling at H_b/h_b 0.82: at H = 3.2 dp the
+    // break flag is decided by the top particle of a column or two.
     let mut c = case(
         "plane-beach",
         &[
@@ -275,6 +280,7 @@ fn coarse_steep_beach_breaks_and_runs_up() {
             ("h_over_dp", "1.5"),
             ("output_every_s", "0.03"),
             ("threads", "1"),
+            ("gradient_correction", "none"),
         ],
     );
     let (rows, s, json) = run_case(&mut c);
@@ -614,6 +620,11 @@ fn issue_6_renormalised_swash_stays_on_the_bed() {
         let mut c = case("synolakis", kv);
         let s = run_quiet(&mut c);
         let most = s.state.diag.iter().map(|r| r[4]).fold(0.0, f64::max);
+        // the run-up of the water's edge (the body's) is never above the leading clump's
+        let run_up = |k: &str| s.scalars[k].as_f64().unwrap();
+        let (edge, tip) = (run_up("max_runup_m"), run_up("max_runup_tip_m"));
+        eprintln!("{kv:?}: run-up by 3.2 s {edge} m, the leading clump's {tip} m");
+        assert!(edge.is_finite() && tip >= edge, "edge {edge}, tip {tip}");
         (inside_the_bed(&c, toe(&c)), most)
     };
     let (n_now, d_now) = go(&base);

@@ -33,11 +33,24 @@
 //! laboratory R/d at this H/d from a least-squares power law `R/d = a (H/d)^b` through the
 //! laboratory points with 0.2 <= H/d <= 0.45 (all breaking waves).
 //!
-//! Run-up here is the bed elevation above still water at the **tongue tip** ([`tongue_tip`]):
-//! the shoreward-most fluid particle lying on the beach (within [`wet_band_m`], the larger of
-//! [`WET_DP`] spacings and 1.5 h, of the bed face) that has at least one other fluid particle
-//! within the kernel support 2h. The laboratory run-up is the highest point the water's edge
-//! reaches. A lone particle is taken for a droplet; one above the band is spray.
+//! Run-up here is the bed elevation above still water at the **water's edge** ([`water_edge`],
+//! session 20): the shoreward-most fluid particle lying on the beach (within [`wet_band_m`],
+//! the larger of [`WET_DP`] spacings and 1.5 h, of the bed face) that belongs to the water
+//! body, the largest set of fluid particles joined by links shorter than the kernel support
+//! 2h. The laboratory run-up is the highest point the water's edge reaches. Up to session 19
+//! it was the **tongue tip** ([`tongue_tip`]; still written, `crest.csv` `tip_x_m`,
+//! `tip_runup_m`, JSON `max_runup_tip_m`): the shoreward-most particle on the beach with
+//! at least one other within 2h, which counts a clump of two that has left the body. Where
+//! the swash stays a sheet the two agree (plain scheme, d/25: R/d 0.5499 and 0.5495); where
+//! clumps run ahead of it the tip is noise: with the gradients renormalised at d/25, two runs
+//! whose wall taper differs by 0.02 against 0.0201 (a change the profiles do not see) give
+//! tip run-ups of 0.581 and 0.523 d, 10 % apart, and edges of 0.5131 and 0.5147 d, 0.3 %
+//! apart (session 20, from the runs' frames; the first run's highest tip is a clump of two
+//! particles at t* 48.5, 49 spacings up the beach from the body's edge, 0.581 d against the
+//! edge's 0.483 d then and its highest, 0.513 d at t* 43). Renormalised, the edge converges:
+//! 0.4935, 0.514, 0.526 d at d/20, d/25, d/30 (steps 0.020, 0.012 d), where the tips were
+//! 0.539, 0.523-0.581, 0.526 d. A particle on its own is a droplet; one above the band is
+//! spray.
 //!
 //! **The bed: extrapolated wall pressure and smooth-bed friction (session 9, the defaults).**
 //! The laboratory run-up of this breaking wave is limited by the bed's friction on the thin
@@ -294,6 +307,80 @@ pub fn tongue_tip(
     None
 }
 
+/// The water's edge on the beach (module docs): the shoreward-most fluid point `[x, z]` with
+/// `x >= x_start_m` and `z - bed(x) <= wet_m` among the water body, the largest set of
+/// points joined by links shorter than `support_m` (the kernel support 2h; of two sets of
+/// the same size, the one holding the lowest index). `None` when no point of the body
+/// qualifies. Clumps and sheets that have left the body (the swash's loose tip, spray) do
+/// not count, however close to the bed.
+pub fn water_edge(
+    fluid: &[[f64; 2]],
+    bed: impl Fn(f64) -> f64,
+    x_start_m: f64,
+    wet_m: f64,
+    support_m: f64,
+) -> Option<f64> {
+    let n = fluid.len();
+    if n == 0 {
+        return None;
+    }
+    // union-find over the links, found through cells of the support's size
+    let key = |p: &[f64; 2]| {
+        (
+            (p[0] / support_m).floor() as i64,
+            (p[1] / support_m).floor() as i64,
+        )
+    };
+    let mut cells: std::collections::HashMap<(i64, i64), Vec<usize>> =
+        std::collections::HashMap::new();
+    for (i, p) in fluid.iter().enumerate() {
+        cells.entry(key(p)).or_default().push(i);
+    }
+    let mut parent: Vec<usize> = (0..n).collect();
+    fn root(parent: &mut [usize], mut i: usize) -> usize {
+        while parent[i] != i {
+            parent[i] = parent[parent[i]];
+            i = parent[i];
+        }
+        i
+    }
+    let r2 = support_m * support_m;
+    for (i, p) in fluid.iter().enumerate() {
+        let (cx, cz) = key(p);
+        for dx in -1..=1 {
+            for dz in -1..=1 {
+                let Some(list) = cells.get(&(cx + dx, cz + dz)) else {
+                    continue;
+                };
+                for &j in list.iter().filter(|&&j| j > i) {
+                    let (ex, ez) = (fluid[j][0] - p[0], fluid[j][1] - p[1]);
+                    if ex * ex + ez * ez < r2 {
+                        let (a, b) = (root(&mut parent, i), root(&mut parent, j));
+                        // the smaller index is the root: the labels do not depend on the
+                        // order the links are found in
+                        if a != b {
+                            parent[a.max(b)] = a.min(b);
+                        }
+                    }
+                }
+            }
+        }
+    }
+    let mut size = vec![0usize; n];
+    let roots: Vec<usize> = (0..n).map(|i| root(&mut parent, i)).collect();
+    for &r in &roots {
+        size[r] += 1;
+    }
+    // the largest set; of equal ones the lowest root (iteration in index order)
+    let body = (0..n).max_by(|&a, &b| size[a].cmp(&size[b]).then(b.cmp(&a)))?;
+    fluid
+        .iter()
+        .zip(&roots)
+        .filter(|&(p, &r)| r == body && p[0] >= x_start_m && p[1] - bed(p[0]) <= wet_m)
+        .map(|(p, _)| p[0])
+        .reduce(f64::max)
+}
+
 /// The wet band of the tongue tip over the bed face (module docs): the larger of `WET_DP`
 /// spacings and 1.5 h, m.
 pub fn wet_band_m(p: &SphParams) -> f64 {
@@ -315,7 +402,7 @@ pub struct SynolakisProbe {
 
 /// The probe's CSV header: the breaking columns, then the RMS against the measured profile
 /// at this output (NaN except at t* = 15 and 20) and the number of points compared.
-pub const SYNOLAKIS_HEADER: &str = "t_s,crest_x_m,crest_height_m,crest_depth_m,front_slope,overturned,lip_length_m,cavity,shoreline_x_m,runup_m,bed_u_m_s,column_u_m_s,bed_layer_ratio,lab_t_star,rms_over_d,rms_points";
+pub const SYNOLAKIS_HEADER: &str = "t_s,crest_x_m,crest_height_m,crest_depth_m,front_slope,overturned,lip_length_m,cavity,shoreline_x_m,runup_m,bed_u_m_s,column_u_m_s,bed_layer_ratio,lab_t_star,rms_over_d,rms_points,tip_x_m,tip_runup_m";
 
 impl SynolakisProbe {
     /// Simulated eta/d at lab x/d: column tops of width dp, linear between columns; the bed
@@ -361,24 +448,23 @@ impl CaseProbe for SynolakisProbe {
         let f = &w.fluid;
         let pts: Vec<[f64; 2]> = (0..f.len()).map(|i| [f.x[i], f.z[i]]).collect();
         let t = &self.beach.tracker;
-        if let Some(x) = tongue_tip(
-            &pts,
-            |x| t.bed_at(x),
-            t.shore_start_x_m,
-            wet_band_m(&w.params),
-            2.0 * w.params.h_m(),
-        ) {
+        let (wet, support) = (wet_band_m(&w.params), 2.0 * w.params.h_m());
+        if let Some(x) = water_edge(&pts, |x| t.bed_at(x), t.shore_start_x_m, wet, support) {
             r[col::SHORE_X] = x;
             r[col::RUNUP] = t.bed_at(x) - t.still_level_m;
         }
         let ts = w.t_s / self.t_scale_s;
         let half = 0.5 * w.params.output_every_s / self.t_scale_s;
-        let mut extra = [f64::NAN, f64::NAN, 0.0];
+        let mut extra = [f64::NAN, f64::NAN, 0.0, f64::NAN, f64::NAN];
         for (t, lab) in &self.lab {
             if (ts - t).abs() < half {
                 let (rms, n) = profile_rms(lab, |x| self.sim_eta(w, x));
-                extra = [*t, rms, n as f64];
+                extra[..3].copy_from_slice(&[*t, rms, n as f64]);
             }
+        }
+        if let Some(x) = tongue_tip(&pts, |x| t.bed_at(x), t.shore_start_x_m, wet, support) {
+            extra[3] = x;
+            extra[4] = t.bed_at(x) - t.still_level_m;
         }
         r.extend_from_slice(&extra);
         Some(r)
@@ -419,6 +505,16 @@ impl CaseProbe for SynolakisProbe {
                 (Some(s), Some(l)) => Value::from(s / (l * d) - 1.0),
                 _ => Value::Null,
             },
+        );
+        let tip = rows
+            .iter()
+            .filter(|r| r.len() > col::N + 4)
+            .map(|r| r[col::N + 4])
+            .filter(|x| x.is_finite())
+            .reduce(f64::max);
+        m.insert(
+            "max_runup_tip_m".into(),
+            tip.map(Value::from).unwrap_or(Value::Null),
         );
         m.insert("t_scale_s".into(), self.t_scale_s.into());
         m
@@ -546,7 +642,7 @@ mod tests {
     }
 
     #[test]
-    fn the_tongue_tip_is_the_leading_clump_on_the_bed_past_gaps_droplets_and_spray() {
+    fn the_tongue_tip_is_the_leading_clump_and_the_water_edge_the_bodys_shoreward_end() {
         // a 1:20 beach from x = 1 m, still level 0.15 m (still shoreline x = 4), dp = 0.01 m,
         // support 2h = 0.04 m
         let (dp, sup) = (0.01, 0.04);
@@ -594,5 +690,26 @@ mod tests {
         // the lone droplet alone, or nothing past the start: no tip
         assert_eq!(tongue_tip(&[on_bed(5.0)], bed, 1.0, wet, sup), None);
         assert_eq!(tongue_tip(&sea, bed, 4.0, wet, sup), None);
+        // the water's edge is the body's: the clumps 40 and 30 spacings up the beach have
+        // left it, so the edge is the sea's last column; a film joined to the sea by links
+        // under the support (2 dp apart, 2.2 dp over the bed) moves the edge to its end,
+        // and the clumps beyond it still do not count
+        let edge = water_edge(&pts, bed, 1.0, wet, sup).unwrap();
+        assert!(edge > 3.88 && edge < 3.9, "{edge}");
+        let mut filmed = pts.clone();
+        let mut x = 3.9;
+        while x < 4.2 {
+            filmed.push(on_bed(x));
+            x += 2.0 * dp;
+        }
+        let last = filmed.last().unwrap()[0];
+        let edge = water_edge(&filmed, bed, 1.0, wet, sup).unwrap();
+        assert_eq!(edge, last);
+        // the order of the points does not matter
+        filmed.reverse();
+        assert_eq!(water_edge(&filmed, bed, 1.0, wet, sup), Some(last));
+        // a body that has not reached the start, or no points: no edge
+        assert_eq!(water_edge(&sea, bed, 4.0, wet, sup), None);
+        assert_eq!(water_edge(&[], bed, 1.0, wet, sup), None);
     }
 }
