@@ -373,6 +373,11 @@ fn mm_z(t: f64) -> Option<f64> {
 ///   gives 16.1 % and 0.1 (rougher than any lab flume) 14.0 %. At T = 1 the front is already
 ///   10 % ahead, before friction can act.
 ///
+/// - the kernel's truncation at the thin tip (session 20): with the gradients of the
+///   continuity and pressure force renormalised (`gradient_correction = renormalised`, full
+///   weight, `sph::equations::pairs`) the worst is 17.6 % at T = 2.95 and the mean over
+///   1 <= T <= 3 12.5 % (plain: 17.3 %, 12.7 %; CLI runs of this test's case).
+///
 /// - the solver on the tall column (session 7, `issue_5_dambreak_tall_column_front_speed`):
 ///   against Martin and Moyce's n^2 = 2 data (two independent reproductions) the same solver
 ///   at the same a/54 runs at the experiment's speed and leads it by a constant release delay
@@ -649,9 +654,20 @@ fn frames_equal(a: &Path, b: &Path) {
 
 #[test]
 fn issue_5_resume_is_bit_for_bit() {
+    // the plain gradients and the renormalised ones (the wave cases' default), whose
+    // matrices are recomputed from the state at every evaluation and so need no checkpoint
+    for (tag, gradients) in [
+        ("plain", "gradient_correction=none"),
+        ("renormalised", "gradient_correction=renormalised"),
+    ] {
+        resume_is_bit_for_bit(tag, gradients);
+    }
+}
+
+fn resume_is_bit_for_bit(tag: &str, gradients: &str) {
     let a = 0.05715f64;
     let dp = format!("{}", a / 12.0);
-    let dir = util::temp_dir("sph-resume");
+    let dir = util::temp_dir(&format!("sph-resume-{tag}"));
     let full = dir.join("full");
     let half = dir.join("half");
     let base = [
@@ -662,6 +678,8 @@ fn issue_5_resume_is_bit_for_bit() {
         &format!("dp_m={dp}"),
         "--set",
         "output_every_s=0.01",
+        "--set",
+        gradients,
     ];
     let mut args: Vec<&str> = base.to_vec();
     let o = util::run(
@@ -720,15 +738,24 @@ fn state_bits(w: &SphWorld) -> Vec<u64> {
 fn issue_5_same_numbers_for_any_thread_count() {
     let a = 0.05715f64;
     let dp = format!("{}", a / 30.0);
-    let mut out = Vec::new();
-    for threads in ["1", "2", "3"] {
-        let mut c = case("dambreak", &[("dp_m", &dp), ("threads", threads)]);
-        for _ in 0..60 {
-            c.world.step().unwrap();
+    for gradients in ["none", "renormalised"] {
+        let mut out = Vec::new();
+        for threads in ["1", "2", "3"] {
+            let mut c = case(
+                "dambreak",
+                &[
+                    ("dp_m", &dp),
+                    ("threads", threads),
+                    ("gradient_correction", gradients),
+                ],
+            );
+            for _ in 0..60 {
+                c.world.step().unwrap();
+            }
+            out.push(state_bits(&c.world));
         }
-        out.push(state_bits(&c.world));
+        assert!(out[0] == out[1] && out[1] == out[2], "{gradients}");
     }
-    assert!(out[0] == out[1] && out[1] == out[2]);
 }
 
 #[test]
