@@ -337,7 +337,9 @@ fn issue_6_plane_beach_1_15_plunges_at_the_breaker_index() {
     // band (next test; table in cases/plane_beach.rs). Session 17: the band is that of
     // periodic waves (BRIEF eq. 5-6); a train on this beach meets it
     // (`issue_6_plane_beach_1_15_train_plunges_in_the_breaker_index_band`: 1.03). This test
-    // stays as the record of the solitary wave's own index.
+    // stays as the record of the solitary wave's own index. Session 20, the renormalised
+    // default, as the test: the open lip at 3.04 s, x 7.63 m over 0.025 m (H_b/h_b 3.59),
+    // plunging, bed layer 1.04: fails on the band as before.
     let (_, s) = plane_beach_15("0.015");
     assert!(s.broke, "{s:?}");
     assert_eq!(s.break_rule, Some("overturning"), "{s:?}");
@@ -429,7 +431,9 @@ fn num(m: &serde_json::Map<String, serde_json::Value>, k: &str) -> f64 {
 /// (zero-downcrossing: the crest and the trough behind it), H_b/h_b 1.03, where eq. 6a gives
 /// 1.02 and 6b 1.06 for its xi_b 0.63; the lip touches down on the trough ahead and encloses
 /// air (a closed pocket from 8.18 s); bed layer 0.96; 16,338 particles, 1,050 s CPU (as this
-/// test, on 2 threads: the same run to the digit, 1,100 s sharing the machine).
+/// test, on 2 threads: the same run to the digit, 1,100 s sharing the machine). Session 20,
+/// the wave cases' renormalised default, as this test: the open lip at 8.025 s, x 5.104 m,
+/// H_b/h_b 1.022, plunging, bed layer 0.98: passes.
 #[test]
 #[ignore = "slow: 16,300 particles over 9.6 s, about 12 minutes on 2 threads (18 sharing them)"]
 fn issue_6_plane_beach_1_15_train_plunges_in_the_breaker_index_band() {
@@ -497,8 +501,13 @@ fn issue_6_synolakis_profiles_and_runup() {
     // d/20 with h = 1.5 dp (9,196 particles; 533 s CPU on 1 thread, session 9) on the case's
     // bed: wall pressure extrapolated from the fluid and smooth-bed friction C_f 0.003, so
     // that the swash rests on the bed and feels its friction (cases/synolakis.rs, with the
-    // resolution table). Run-up is the tongue tip's (`synolakis::tongue_tip`); the lab
+    // resolution table). Run-up is the water's edge (`synolakis::water_edge`, session 20:
+    // the body's shoreward end on the beach; up to session 19 the leading clump's tip,
+    // `synolakis::tongue_tip`, which the numbers below to session 19 are of); the lab
     // R/d = 0.545 is the power-law fit through the breaking lab points (REFERENCES.md 6).
+    // Session 20, the wave cases' renormalised default, as this test: 0.0117, 0.0252, R/d
+    // 0.4935 (-9.5 %; the tip's 0.539, -1.1 %), bed layer 1.05: the edge's run-up is lowest
+    // at this coarsest resolution (0.519 and 0.526 at d/25 and d/30, the next test).
     // Measured, session 9 (RMS of eta/d at t* = 15 and 20, maximum run-up R/d):
     //   d/15: 0.018, 0.023, 0.493 (-9.6 %)
     //   d/20: 0.014, 0.026, 0.526 (-3.6 %)   <- this test
@@ -550,6 +559,14 @@ fn issue_6_synolakis_profiles_and_runup() {
 /// 0.5502 and 0.5551 (+0.9 and +1.8 %, 0.9 % apart; 2,206 s on 2 threads): the rounding-level
 /// change moved d/25 by 1.0 % and d/30 by 1.1 % against the CLI runs above, the size of a
 /// breaking run's sensitivity to the order of its sums.
+///
+/// Session 20: the wave cases' default is the renormalised gradients, under which the
+/// leading clump's tip, the run-up up to here, is noise (d/25: 0.581 and 0.523 for two runs
+/// that differ in a wall taper of 0.02 against 0.0201); the run-up is now the water body's
+/// edge (`synolakis::water_edge`: 0.5131 and 0.5147 for those two runs). As this test: R/d
+/// 0.5194 at d/25 and 0.5259 at d/30 (-4.8 and -3.6 %, 1.3 % apart; with d/20's 0.4935 the
+/// steps are 0.026 and 0.0065 d); 1,470 s on 2 threads sharing the machine with another
+/// test. The plain scheme at d/25 (CLI): 0.5495 (+0.8 %), the tip 0.5499.
 #[test]
 #[ignore = "slow: two Synolakis runs, 14,400 and 20,700 particles, about 37 minutes on 2 threads"]
 fn issue_6_synolakis_runup_converges() {

@@ -198,7 +198,8 @@ fn solitary_verification(alpha: &str, dp: &str) {
     let cs = json_f(&s.scalars, "celerity_m_s");
     let kept = json_f(&s.scalars, "height_retained");
     eprintln!("solitary H/h {alpha}: c = {cs:.4} (theory {cth:.4}), height kept {kept:.4}");
-    // issue 6: >= 90 % after 30 depths, celerity within 2 % of third order
+    // issue 6: >= 90 % after 30 depths, celerity within 2 % of third order (session 20, the
+    // renormalised default: H/h 0.2 kept 0.9754, c +0.64 %; 0.4 kept 0.9416, c -0.24 %)
     assert!(json_f(&s.scalars, "travel_depths") >= 29.0);
     assert!(kept >= 0.9, "height kept {kept}");
     assert!((cs / cth - 1.0).abs() <= 0.02, "celerity {cs} vs {cth}");
@@ -249,7 +250,8 @@ fn default_site_profile(dir: &std::path::Path) -> std::path::PathBuf {
 /// session 5, plunging at x 112.7 m, t 41.0 s, H_b/h_b 0.70, bed layer 0.95; session 6 (only
 /// an open lip counts), plunging at x 127.8 m, t 43.0 s, H_b/h_b 0.87, bed layer 0.95 (688 s):
 /// the frame at 41.0 s had three crossings but no open lip; the open lip comes 2 s and 15 m
-/// later.
+/// later. Session 20, the wave cases' renormalised default, as the test: plunging at x
+/// 124.6 m, t 43.0 s, H_b/h_b 0.71, bed layer 0.92.
 #[test]
 #[ignore = "slow: 16,000 particles over 50 s of a 13.3 s train, about 12 minutes on 2 threads; cargo test --release -- --ignored sph_profile"]
 fn issue_6_profile_realistic_train_plunges_on_the_default_site() {
@@ -326,7 +328,9 @@ fn issue_6_profile_realistic_train_plunges_on_the_default_site() {
 /// H 2.0 m, T 13 s scenario (session 5, before only an open lip counted as a break) moved
 /// 7.4, 3.2 and 1.3 m from 6 to 8, 10 and 12 per height. The test asserts that the steps in
 /// position and depth shrink and that 8 to 10 moves the break by less than 2.5 outputs of
-/// travel (4 m).
+/// travel (4 m). Session 20, the wave cases' renormalised default, as the test: break x
+/// 130.8, 127.3, 124.6 m (steps 3.5, 2.7 m), depth 2.409, 2.462, 2.503 m (steps 0.053,
+/// 0.041 m), all plunging: passes.
 #[test]
 #[ignore = "slow: 6, 8 and 10 particles per height on the default site's profile, about 25 minutes on 2 threads; cargo test --release -- --ignored sph_profile"]
 fn issue_6_profile_resolution_study_converges() {

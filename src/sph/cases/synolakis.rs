@@ -98,6 +98,10 @@
 //! | 20, renormalised 0.5 (s19) | 9,196 | extrapolated, 0.003 | 0.0117 | 0.0252 | 0.559 (+2.6 %) | 281 s |
 //! | 25, renormalised 0.5 (s19) | 14,369 | extrapolated, 0.003 | 0.0100 | 0.0383 | 0.581 (+6.6 %) | 522 s |
 //! | 30, renormalised 0.5 (s19) | 20,693 | extrapolated, 0.003 | 0.0105 | 0.0338 | 0.526 (-3.6 %) | 889 s |
+//! | 20, renormalised default, water's edge (s20) | 9,196 | extrapolated, 0.003 | 0.0117 | 0.0252 | 0.4935 (-9.5 %; tip 0.539) | 263 s |
+//! | 25, renormalised default, water's edge (s20) | 14,369 | extrapolated, 0.003 | | | 0.5194 (-4.8 %) | (the convergence test) |
+//! | 30, renormalised default, water's edge (s20) | 20,693 | extrapolated, 0.003 | 0.0105 | 0.0338 | 0.5259 (-3.6 %; tip the same) | 819 s |
+//! | 25, plain, water's edge (s20) | 14,369 | extrapolated, 0.003 | 0.0119 | 0.0338 | 0.5495 (+0.8 %; tip 0.5499) | 326 s |
 //! | 10 | 2,297 | continuity, 0 (h = 2 dp) | 0.019 | 0.041 | 0.182 | 67 s |
 //! | 15 | 5,171 | continuity, 0 | 0.017 | 0.026 | 0.425 | 180-230 s |
 //! | 20 | 9,196 | continuity, 0 | 0.013 | 0.030 | 0.533 (-2.3 %) | 507 s |
@@ -133,6 +137,11 @@
 //! off than the plain scheme's 0.034 d (at d/30 a little nearer, 0.0338 against 0.037 d, still
 //! over 0.03 d), the taller shoaling crest of finer runs (below) being
 //! kept better still.)
+//! (Session 20, "renormalised default": the wave cases' default since, with the moment
+//! matrices summed over the strips (the same scheme as session 19's, its sums in another
+//! order), the run-up read at the water's edge ([`water_edge`]); rows before are the tip's.
+//! The edge's run-up rises with resolution and settles: steps 0.026 and 0.0065 d from d/20
+//! to d/30, -3.6 % of the lab's at d/30.)
 //! (Continuity rows to d/25: session 4, re-run at d/20 and d/25 in session 9 to the same
 //! numbers. Session 4 also measured h = 2 dp and the bed viscosity `visco_bound_factor = 1`
 //! on continuity walls: d/25 0.688, a clump of five particles sliding 0.2 d above the film
