@@ -562,6 +562,13 @@ const CHANNEL_CHECK: [(&str, &str); 7] = [
 
 /// [`verify_channel`] with more settings.
 fn verify_channel_with(alpha: &str, more: &[(&str, &str)]) {
+    channel_check(alpha, more, "crest_height_ratio");
+}
+
+/// The channel check at H/h `alpha` with the settings `more`: one crest used, the celerity
+/// within 2 % and the heights `{ratio}_min` and `{ratio}_max` (the samples or the
+/// per-period means) within 5 % of the first.
+fn channel_check(alpha: &str, more: &[(&str, &str)], ratio: &str) {
     let mut kv = CHANNEL_CHECK.to_vec();
     kv.push(("alpha", alpha));
     kv.extend_from_slice(more);
@@ -570,10 +577,10 @@ fn verify_channel_with(alpha: &str, more: &[(&str, &str)]) {
     let e = scalar(&s, "celerity_error");
     assert!(e.abs() < 0.02, "celerity error {e}");
     let (lo, hi) = (
-        scalar(&s, "crest_height_ratio_min"),
-        scalar(&s, "crest_height_ratio_max"),
+        scalar(&s, &format!("{ratio}_min")),
+        scalar(&s, &format!("{ratio}_max")),
     );
-    assert!(lo > 0.95 && hi < 1.05, "height ratio [{lo}, {hi}]");
+    assert!(lo > 0.95 && hi < 1.05, "{ratio} [{lo}, {hi}]");
 }
 
 #[test]
@@ -627,21 +634,7 @@ fn issue_6_cnoidal_channel_alpha_0_2_plain() {
 #[test]
 #[ignore = "slow: 10,700 particles for 8 s of waves (about 7 minutes of one core)"]
 fn issue_6_cnoidal_channel_alpha_0_4_plain() {
-    let mut kv = CHANNEL_CHECK.to_vec();
-    kv.push(("alpha", "0.4"));
-    kv.extend_from_slice(&PLAIN);
-    let s = channel_train(&kv);
-    assert_eq!(scalar(&s, "crests_used"), 1.0);
-    let e = scalar(&s, "celerity_error");
-    assert!(e.abs() < 0.02, "celerity error {e}");
-    let (lo, hi) = (
-        scalar(&s, "crest_height_period_ratio_min"),
-        scalar(&s, "crest_height_period_ratio_max"),
-    );
-    assert!(
-        lo > 0.95 && hi < 1.05,
-        "per-period height ratio [{lo}, {hi}]"
-    );
+    channel_check("0.4", &PLAIN, "crest_height_period_ratio");
 }
 
 #[test]
