@@ -163,11 +163,14 @@ mod tests {
             assert_eq!(Fidelity::from_name(f.name()), Some(f));
             // Every SPH key is one the solver or the profile case accepts.
             let mut p = crate::sph::SphParams::default();
+            crate::sph::cases::wave_defaults(&mut p);
             for (k, v) in f.preset().sph_keys() {
                 if k != "particles_per_height" {
                     assert!(p.set(&k, &v).unwrap(), "{k}");
                 }
             }
+            // over the wave cases' default gradients: plain for draft only
+            assert_eq!(p.gradient_correction, f != Fidelity::Draft, "{}", f.name());
         }
         assert_eq!(Fidelity::from_name("ultra"), None);
     }
