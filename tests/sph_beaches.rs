@@ -507,7 +507,8 @@ fn issue_6_synolakis_profiles_and_runup() {
     // R/d = 0.545 is the power-law fit through the breaking lab points (REFERENCES.md 6).
     // Session 20, the wave cases' renormalised default, as this test: 0.0117, 0.0252, R/d
     // 0.4935 (-9.5 %; the tip's 0.539, -1.1 %), bed layer 1.05: the edge's run-up is lowest
-    // at this coarsest resolution (0.519 and 0.526 at d/25 and d/30, the next test).
+    // at this coarsest resolution (0.519 and 0.526 at d/25 and d/30, the next test), and
+    // not by chance: with the wall taper at 0.0201 it is 0.4930 (the tip 0.573).
     // Measured, session 9 (RMS of eta/d at t* = 15 and 20, maximum run-up R/d):
     //   d/15: 0.018, 0.023, 0.493 (-9.6 %)
     //   d/20: 0.014, 0.026, 0.526 (-3.6 %)   <- this test

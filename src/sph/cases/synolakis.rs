@@ -141,7 +141,8 @@
 //! matrices summed over the strips (the same scheme as session 19's, its sums in another
 //! order), the run-up read at the water's edge ([`water_edge`]); rows before are the tip's.
 //! The edge's run-up rises with resolution and settles: steps 0.026 and 0.0065 d from d/20
-//! to d/30, -3.6 % of the lab's at d/30.)
+//! to d/30, -3.6 % of the lab's at d/30. At d/20 with the wall taper at 0.0201: edge 0.4930
+//! d, 0.1 % from 0.4935, where the tip moved from 0.539 to 0.573 d.)
 //! (Continuity rows to d/25: session 4, re-run at d/20 and d/25 in session 9 to the same
 //! numbers. Session 4 also measured h = 2 dp and the bed viscosity `visco_bound_factor = 1`
 //! on continuity walls: d/25 0.688, a clump of five particles sliding 0.2 d above the film
