@@ -3,8 +3,8 @@
 //! | preset | grid (refraction) cell | profile spacing | SPH particles per wave height | SPH output every | kernel | h / dp | CFL | gradients |
 //! |---|---|---|---|---|---|---|---|---|
 //! | draft | 20 m | 2 m | 4 | 0.5 s | wendland-c2 | 2 | 0.4 | plain |
-//! | standard | 10 m | 1 m | 10 | 0.25 s | wendland-c2 | 2 | 0.3 | renormalised, half weight |
-//! | fine | 5 m | 0.5 m | 16 | 0.1 s | wendland-c2 | 2 | 0.25 | renormalised, half weight |
+//! | standard | 10 m | 1 m | 10 | 0.25 s | wendland-c2 | 2 | 0.3 | plain |
+//! | fine | 5 m | 0.5 m | 16 | 0.1 s | wendland-c2 | 2 | 0.25 | plain |
 //!
 //! The refraction field is computed on the site grid's nodes, so the grid cell is the
 //! refraction cell. The study's SWAN profiles came at about 10 m spacing (BRIEF section 3): the
@@ -16,11 +16,18 @@
 //! density range at 35 s). An explicit `site.cell_m` in the pipeline file overrides the
 //! preset's cell.
 //!
-//! The gradients: `standard` and `fine` keep the wave cases' renormalised kernel gradients
-//! ([`crate::sph::cases::wave_defaults`]: crests kept to the issue's 5 % band, 1.7 times the
-//! CPU time of the plain scheme); `draft` sets `gradient_correction = none`, the plain
-//! scheme, whose speed is the preset's point (its 4 particles per height are too few for the
-//! correction to be measured: the swash is a film of 1-2 particles).
+//! The gradients: every preset sets `gradient_correction = none`, the plain scheme, over the
+//! wave cases' renormalised default ([`crate::sph::cases::wave_defaults`], session 20). Why:
+//! the pipeline's product is the barrel, and under the renormalised gradients the default
+//! study's SPH scenario (H2.0_T13_D90, standard) plunges as before (break x 120.3 against
+//! 121.9 m) but its first frame with an open lip (42.25 s) is a later stage of the plunge,
+//! the jet thrown well over the face, to which the cubic fits badly: l/w 0.24, theta 68
+//! degrees, fit rms 0.107 m, against the plain run's 2.39, 33 degrees, 0.044 m (the field's
+//! 2.5-4.1; session 20, `issue_9_default_study_end_to_end_at_draft_and_standard`). Until the
+//! barrel's frame and fit are checked on the renormalised runs the presets stay plain;
+//! `[sph.set] gradient_correction = "renormalised"` in a pipeline file selects it. `draft`
+//! would keep the plain scheme anyway: its 4 particles per height are too few for the
+//! correction to be measured (the swash is a film of 1-2 particles).
 
 use serde::{Deserialize, Serialize};
 
@@ -106,7 +113,7 @@ impl Fidelity {
                 kernel: "wendland-c2",
                 h_over_dp: 2.0,
                 cfl: 0.3,
-                gradient_correction: "renormalised",
+                gradient_correction: "none",
                 mach_range: (0.05, 0.1),
             },
             Fidelity::Fine => Preset {
@@ -117,7 +124,7 @@ impl Fidelity {
                 kernel: "wendland-c2",
                 h_over_dp: 2.0,
                 cfl: 0.25,
-                gradient_correction: "renormalised",
+                gradient_correction: "none",
                 mach_range: (0.05, 0.1),
             },
         }
@@ -169,8 +176,8 @@ mod tests {
                     assert!(p.set(&k, &v).unwrap(), "{k}");
                 }
             }
-            // over the wave cases' default gradients: plain for draft only
-            assert_eq!(p.gradient_correction, f != Fidelity::Draft, "{}", f.name());
+            // over the wave cases' default gradients: plain at every preset (module docs)
+            assert!(!p.gradient_correction, "{}", f.name());
         }
         assert_eq!(Fidelity::from_name("ultra"), None);
     }

@@ -136,7 +136,8 @@ fn sph_keys(p: &Preset, dp: f64, t_end: Option<f64>) -> Vec<(String, String)> {
 }
 
 /// [`sph_keys`] for a wave case, with the preset's kernel gradients too (the wave cases
-/// default to the renormalised ones, [`crate::sph::cases::wave_defaults`]; `draft` is plain).
+/// default to the renormalised ones, [`crate::sph::cases::wave_defaults`]; the presets set
+/// the plain ones, [`super::fidelity`]).
 fn wave_keys(p: &Preset, dp: f64) -> Vec<(String, String)> {
     let mut k = sph_keys(p, dp, None);
     k.push(("gradient_correction".into(), p.gradient_correction.into()));

@@ -415,8 +415,8 @@ pub fn build_case(name: &str, overrides: &[(String, String)]) -> Result<Case, Sp
 ///   1.006]; solitary tank 94.2 / 97.5 % of H/h 0.4 / 0.2 kept over 30 depths against 92.6 /
 ///   95.5 %; Synolakis d/20 RMS 0.0117 / 0.0252 d at t* 15 / 20 against 0.0138 / 0.0264; the
 ///   1:15 train and the default site's realistic train plunge as before (lip x 5.103 against
-///   5.075 m, 125.5 against 127.8 m). The fidelity presets keep `draft` plain
-///   ([`crate::pipeline::fidelity`]).
+///   5.075 m, 125.5 against 127.8 m). The pipeline's fidelity presets keep the plain
+///   scheme: under this one the default study's barrel fit fails ([`crate::pipeline::fidelity`]).
 pub fn wave_defaults(p: &mut SphParams) {
     p.h_over_dp = 2.0;
     p.rho_min_ratio = 0.7;
