@@ -470,7 +470,9 @@ fn issue_6_plane_beach_1_15_train_plunges_in_the_breaker_index_band() {
 /// asserts the shrinking step and that 10 to 12 moves the lip by less than an output's
 /// travel, with every resolution plunging inside the band. Run as the test (session 17, 2
 /// threads, sharing the machine with CI for 13 minutes): passes, the CLI runs to the digit,
-/// 3,148 s.
+/// 3,148 s. Session 20, the wave cases' renormalised default, as the test: lip at 8.075,
+/// 8.025, 8.025 s, x 5.171, 5.104, 5.084 m (steps 0.067, 0.020 m), H_b/h_b 1.034, 1.022,
+/// 1.022: passes (3,562 s sharing the machine).
 #[test]
 #[ignore = "slow: 10,500, 16,300 and 23,500 particles over 9.6 s, about 45 minutes on 2 threads"]
 fn issue_6_plane_beach_train_resolution_study_converges() {
