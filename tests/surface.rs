@@ -9,7 +9,7 @@
 
 use geo::{
     BooleanOps, Buffer, Contains, Coord, Distance, Euclidean, LineString, MultiPolygon, Point,
-    Polygon,
+    Polygon, Translate,
 };
 use surfbreak::barrel::{BarrelFitParams, LonguetHigginsCubic, MU_LOOP, fit_barrel};
 use surfbreak::surface::vtk::{ParticleFrame, format_frame};
@@ -142,26 +142,94 @@ fn issue_7_sinusoid_is_followed_within_half_a_spacing() {
         }
     }
     let boundary = tank_boundary(l, 0.5, dp);
-    let s = extract_surface(&fluid, &boundary, dp, &params()).unwrap();
-    let e = worst_error(&s, &region);
-    eprintln!("sinusoid: worst error {e:.3} dp");
-    // The same surface sampled on a lattice (a particle wherever a cell centre is under eta)
-    // is itself up to dp/2 off; the extraction must stay within dp/2 of eta there too.
+    // The same surface sampled on a lattice (a particle wherever a cell centre is under eta).
     let lattice = lattice_inside(&region, l, 0.5, dp);
-    let s2 = extract_surface(&lattice, &boundary, dp, &params()).unwrap();
-    let e2 = worst_error(&s2, &region);
-    eprintln!("sinusoid on a lattice: worst error {e2:.3} dp");
-    assert!(e2 <= 0.5 + 1e-9, "{e2} dp");
-    assert!(e <= 0.5, "{e} dp");
-    let m = measure(&s, &params()).unwrap();
-    assert!(m.overturning.is_none());
-    // Crest z = d + amp, wave height 2 amp (within the error bound).
-    assert!((m.crest[1] - (d + amp)).abs() < 0.5 * dp, "{:?}", m.crest);
-    assert!(
-        (m.wave_height_m - 2.0 * amp).abs() < dp,
-        "{}",
-        m.wave_height_m
-    );
+    // The colour grid's nodes lie on whole cells from x = z = 0, so the scene is moved by
+    // fractions of a cell to try the particles on the nodes (a quarter of a cell ... ) and
+    // between them (no shift: the particles at (k + 1/2) dp are 1.5 cells from a node).
+    let cell = params().cell_dp * dp;
+    for frac in [0.0, 0.25, 0.5, 0.75] {
+        let o = frac * cell;
+        let shift = |ps: &[[f64; 2]]| ps.iter().map(|p| [p[0] + o, p[1] + o]).collect::<Vec<_>>();
+        let region = region.translate(o, o);
+        let boundary = shift(&boundary);
+        let s = extract_surface(&shift(&fluid), &boundary, dp, &params()).unwrap();
+        let e = worst_error(&s, &region);
+        // The lattice is itself up to dp/2 off eta (a crest just above a cell centre leaves
+        // the cell out); the extraction may add to that at most what it adds on the columns,
+        // which stand for the water exactly.
+        let s2 = extract_surface(&shift(&lattice), &boundary, dp, &params()).unwrap();
+        let e2 = worst_error(&s2, &region);
+        eprintln!("shift {frac} cell: sinusoid worst error {e:.3} dp, on a lattice {e2:.3} dp");
+        assert!(e <= 0.25, "shift {frac} cell: {e} dp");
+        assert!(e2 <= 0.5 + e, "shift {frac} cell: {e2} dp > 0.5 + {e}");
+        let m = measure(&s, &params()).unwrap();
+        assert!(m.overturning.is_none());
+        // Crest z = d + amp, wave height 2 amp (within the error bound).
+        assert!(
+            (m.crest[1] - o - (d + amp)).abs() < 0.5 * dp,
+            "{:?}",
+            m.crest
+        );
+        assert!(
+            (m.wave_height_m - 2.0 * amp).abs() < dp,
+            "{}",
+            m.wave_height_m
+        );
+    }
+}
+
+/// The colour field is the same wherever the frame is cut: a frame clipped to a window gives,
+/// inside the window (away from the cut by more than the kernel's support), the values of the
+/// whole frame at the same nodes. The crest window of `surface::run` relies on this.
+#[test]
+fn issue_7_colour_field_does_not_move_with_the_clip() {
+    let dp = 0.02;
+    let eta = |x: f64| 0.3 + 0.05 * (std::f64::consts::TAU * (x - 0.75)).cos();
+    let region = MultiPolygon(vec![graph_region(eta, 2.0)]);
+    // Jitter the lattice so that the lowest particle of the clip is not on a lattice row.
+    let fluid: Vec<[f64; 2]> = lattice_inside(&region, 2.0, 0.5, dp)
+        .into_iter()
+        .enumerate()
+        .map(|(k, p)| {
+            let j = ((k * 7919) % 101) as f64 / 101.0 - 0.5;
+            [p[0] + 0.2 * dp * j, p[1] - 0.15 * dp * j]
+        })
+        .collect();
+    let whole = surfbreak::surface::colour_field(&fluid, dp, &params()).unwrap();
+    let (xa, xb, za) = (0.613, 1.377, 0.117);
+    let clipped: Vec<[f64; 2]> = fluid
+        .iter()
+        .copied()
+        .filter(|p| p[0] > xa && p[0] < xb && p[1] > za)
+        .collect();
+    let part = surfbreak::surface::colour_field(&clipped, dp, &params()).unwrap();
+    let support = 2.0 * params().smoothing_dp * dp;
+    let mut compared = 0;
+    for j in 0..part.nz {
+        for i in 0..part.nx {
+            let (x, z) = (
+                part.x0_m + i as f64 * part.cell_m,
+                part.z0_m + j as f64 * part.cell_m,
+            );
+            if x < xa + support || x > xb - support || z < za + support {
+                continue;
+            }
+            let wi = ((x - whole.x0_m) / whole.cell_m).round();
+            let wj = ((z - whole.z0_m) / whole.cell_m).round();
+            // The same node, not a neighbour: the grids coincide.
+            assert!(
+                (whole.x0_m + wi * whole.cell_m - x).abs() < 1e-9
+                    && (whole.z0_m + wj * whole.cell_m - z).abs() < 1e-9,
+                "node ({x}, {z}) is not on the whole frame's grid"
+            );
+            let w = whole.values[wi as usize + wj as usize * whole.nx];
+            let p = part.values[i + j * part.nx];
+            assert!((w - p).abs() < 1e-12, "({x}, {z}): {w} vs {p}");
+            compared += 1;
+        }
+    }
+    assert!(compared > 1000, "{compared} nodes compared");
 }
 
 /// A wave body with a steep Gaussian front and a jet: an annular sector of radii 0.08 and

@@ -400,7 +400,7 @@ pub fn run_surface(cache: &Cache, sph: &SphOutcome) -> Result<(SurfaceOutcome, b
             ahead_m: 0.5 * l,
         })
     });
-    h.str("surface-v4")
+    h.str("surface-v5")
         .str(&sph.hash)
         .f64(t_min_s)
         .f64(window.as_ref().map_or(0.0, |w| w.ahead_m))

@@ -11,6 +11,10 @@
 //! barrels appear as they are. Vertices closer than `wall_clearance_dp * dp` to a boundary
 //! particle lie against the bed or a wall and are not free surface; the free parts of each
 //! ring are the free-surface polylines.
+//!
+//! The grid's nodes lie on whole multiples of its cell from x = z = 0, not at an offset from
+//! the particles, so a frame clipped to a window (the crest window of [`super::run`]'s callers)
+//! gives the whole frame's field at every node farther than the kernel's support from the cut.
 
 use contour::ContourBuilder;
 use geo::{Area, LineString};
@@ -180,8 +184,10 @@ pub fn colour_field(
         zmax = zmax.max(p[1]);
     }
     let pad = support + 2.0 * cell;
-    let x0 = xmin - pad;
-    let z0 = zmin - pad;
+    // Nodes on whole multiples of the cell from x = z = 0, so that the same particles give
+    // the same field wherever the frame is clipped (the crest window of `surface::run`).
+    let x0 = ((xmin - pad) / cell).floor() * cell;
+    let z0 = ((zmin - pad) / cell).floor() * cell;
     let nx = ((xmax + pad - x0) / cell).ceil() as usize + 1;
     let nz = ((zmax + pad - z0) / cell).ceil() as usize + 1;
     if nx.saturating_mul(nz) > 400_000_000 {
