@@ -159,7 +159,7 @@ pub fn analyse_frames(
     let score = |g: &LoopAgreement| {
         (g.loop_covered / MIN_LOOP_COVERED).min(g.points_on_loop / MIN_POINTS_ON_LOOP)
     };
-    let mut best: Option<(usize, LoopAgreement)> = None;
+    let mut best: Option<(usize, LoopAgreement, BarrelFit)> = None;
     let mut errors = Vec::new();
     for &i in &candidates {
         let pts = cavity_points(i);
@@ -172,8 +172,8 @@ pub fn analyse_frames(
                     barrel_agreement = Some(g);
                     break;
                 }
-                if best.as_ref().is_none_or(|(_, h)| score(&g) > score(h)) {
-                    best = Some((i, g));
+                if best.as_ref().is_none_or(|(_, h, _)| score(&g) > score(h)) {
+                    best = Some((i, g, b));
                 }
             }
             Err(e) => errors.push(format!("frame {}: {e}", out[i].frame)),
@@ -182,17 +182,19 @@ pub fn analyse_frames(
     if barrel.is_none() && first.is_some() {
         barrel_note = Some(match (&best, candidates.is_empty()) {
             (_, true) => "the wave overturned but no barrel cavity was found".into(),
-            (Some((i, g)), _) => {
+            (Some((i, g, b)), _) => {
                 barrel_frame = Some(*i);
                 barrel_agreement = Some(*g);
                 format!(
                     "no cavity of the first overturning outlines a loop the cubic measures \
                      (it needs {MIN_LOOP_COVERED} of the loop and {MIN_POINTS_ON_LOOP} of the \
                      points within {AGREEMENT_TOLERANCE} of the loop's smaller dimension of \
-                     each other); nearest: frame {} at {:.2} s, {:.2} of the loop and {:.2} of \
-                     the points ({} frames tried{})",
+                     each other); nearest: frame {} at {:.2} s (l/w {:.2}, theta {:.0} deg), \
+                     {:.2} of the loop and {:.2} of the points ({} frames tried{})",
                     out[*i].frame,
                     out[*i].t_s,
+                    b.l_over_w,
+                    b.theta_deg,
                     g.loop_covered,
                     g.points_on_loop,
                     candidates.len(),
