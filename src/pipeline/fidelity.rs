@@ -25,15 +25,16 @@
 //! threads): at 10 particles per wave height the lip is a jet one or two particles thick that
 //! breaks into drops (42.6-43.0 s) before it touches down; every open cavity of the first
 //! overturning (41.9-42.4 s) fails the barrel's agreement test ([`crate::barrel::agreement`]:
-//! at best 0.66 of the loop near a point, against the 0.8 needed; the fits' l/w ranged 0.11
+//! at best 0.64 of the loop near a point, against the 0.8 needed; the fits' l/w ranged 0.21
 //! to 6.2), so the scenario has no barrel (`no-barrel`, with that note; in session 20, before
 //! the test, the fit of one such mouth was reported as l/w 0.24). The plain run closes a tube
-//! at 42.50 s (l/w 2.39, theta 33 degrees, fit rms 0.044 m, 0.88 of the loop and 0.94 of the
+//! at 42.50 s (l/w 2.35, theta 32 degrees, fit rms 0.043 m, 0.88 of the loop and 0.94 of the
 //! points agreeing; the field's l/w is 2.5-4.1); at fine (16 per height, 35.5 min of SPH on 2
-//! threads) its tube closes at 42.20 s with l/w 2.77 and theta 40 degrees (agreement 0.97 /
-//! 0.96; docs/barrel.md), where the renormalised run at fine (55.7 min) again thins its lip
-//! into drops and has no barrel in the pipeline (its best frame falls just short, 0.83 /
-//! 0.84; fitted alone, without the crest window, the frame after it agrees, l/w 2.63).
+//! threads) its tube closes at 42.20 s with l/w 2.76 and theta 40 degrees (agreement 0.97 /
+//! 0.94; docs/barrel.md), where the renormalised run at fine (55.7 min) again thins its lip
+//! into drops and has no barrel: its frames at 41.9-42.1 s fit l/w 2.87-3.08 but have 0.83-0.84
+//! of their points near the loop, just short of the 0.85 needed (session 22, with the
+//! colour grid anchored so that the crest window no longer moves it).
 //! `[sph.set] gradient_correction = "renormalised"` in a pipeline file selects the option. `draft` would keep the plain scheme
 //! anyway: its 4 particles per height are too few for the correction to be measured (the swash
 //! is a film of 1-2 particles).
