@@ -217,6 +217,18 @@ fn issue_9_surface_and_barrel_stage_on_synthetic_frames() {
     assert_eq!(row.sim_loop_covered, Some(b.loop_covered));
     assert_eq!(row.sim_points_on_loop, Some(b.points_on_loop));
     assert!(b.loop_covered >= 0.8 && b.points_on_loop >= 0.85, "{b:?}");
+    // the barrel's checks: the grid half a cell off passes (within 2 %: the surface moves by
+    // at most 0.08 dp, tests/surface.rs); the still frame before it did not overturn and
+    // no frame follows, so the range is the barrel and the grid check (1 of 3)
+    let g = b.l_over_w_grid_shifted.expect("the grid check");
+    assert!((g / b.l_over_w - 1.0).abs() < 0.02, "{g}");
+    assert_eq!(
+        (b.l_over_w_previous_frame, b.l_over_w_next_frame),
+        (None, None)
+    );
+    assert_eq!(row.sim_l_over_w_checks, Some(1));
+    assert_eq!(row.sim_l_over_w_lo, Some(b.l_over_w.min(g)));
+    assert_eq!(row.sim_l_over_w_hi, Some(b.l_over_w.max(g)));
     // the case's height at breaking is preferred to the frame's crest-to-trough height
     assert_eq!(row.sim_height_m, Some(1.5));
     assert_eq!(row.sim_break_x_m, Some(0.9));

@@ -391,6 +391,82 @@ fn issue_7_closed_barrel_is_a_pocket_and_its_fit_recovers_the_loop() {
     assert!((fit.axis_deg + 35.0).abs() < 2.0, "{}", fit.axis_deg);
 }
 
+/// The kept barrel is measured again (`surface::run::BarrelChecks`): the same frame with the
+/// colour grid half a cell off, and the overturned frames just before and after it. Frames:
+/// still water, the pocket (l/w of the drawn loop 2.756 a/b = 3.06), a rounder pocket (b 0.11
+/// instead of 0.09 m: 2.51). The barrel is the first closed cavity, the pocket; no overturned
+/// frame comes before it; the one after is measured as itself.
+#[test]
+fn issue_7_barrel_checks_measure_the_grid_and_the_neighbouring_frames() {
+    let dp = 0.01;
+    let boundary = tank_boundary(2.0, 0.8, dp);
+    let frame = |t: f64, fluid: Vec<[f64; 2]>| {
+        let mut positions = fluid.clone();
+        positions.extend_from_slice(&boundary);
+        let mut kind = vec![0; fluid.len()];
+        kind.extend(std::iter::repeat_n(1, boundary.len()));
+        ParticleFrame {
+            t_s: t,
+            step: 0,
+            dp_m: dp,
+            h_m: 1.3 * dp,
+            positions,
+            kind,
+        }
+    };
+    let a = pocket_cubic();
+    let b = LonguetHigginsCubic { b_m: 0.11, ..a };
+    let still = MultiPolygon(vec![graph_region(|_| 0.6, 2.0)]);
+    let frames = vec![
+        (0, frame(0.0, lattice_inside(&still, 2.0, 0.8, dp))),
+        (
+            1,
+            frame(0.1, lattice_inside(&pocket_region(&a), 2.0, 0.8, dp)),
+        ),
+        (
+            2,
+            frame(0.2, lattice_inside(&pocket_region(&b), 2.0, 0.8, dp)),
+        ),
+    ];
+    let res = surfbreak::surface::run::analyse_frames(
+        frames.into_iter().map(Ok),
+        surfbreak::surface::SurfaceMethod::Contour,
+        &params(),
+        &BarrelFitParams::default(),
+    )
+    .unwrap();
+    assert_eq!(res.barrel_frame, Some(1));
+    let fit = res.barrel.as_ref().expect("the pocket's barrel");
+    let k = res.barrel_checks.expect("checks of the kept barrel");
+    eprintln!("barrel l/w {:.4}; checks {k:?}", fit.l_over_w);
+    // the drawn loops' own l/w, 2.756 a/b (BRIEF eq. 27: l = 6a, w = 2.177 b), to the 5 % the
+    // pocket's fit is held to (issue_7_closed_barrel_is_a_pocket_and_its_fit_recovers_the_loop)
+    let exact = |c: &LonguetHigginsCubic| c.length_m() / c.width_m();
+    assert!(
+        (fit.l_over_w / exact(&a) - 1.0).abs() < 0.05,
+        "{}",
+        fit.l_over_w
+    );
+    // the grid half a cell off moves the contour by at most 0.08 dp (the sinusoid test), about
+    // 0.4 % of the loop's 0.196 m width on each side: within 2 %, and not the same number
+    let g = k.l_over_w_grid_shifted.expect("the grid check passes");
+    assert!((g / fit.l_over_w - 1.0).abs() < 0.02, "{g}");
+    assert_ne!(g, fit.l_over_w);
+    assert_eq!(k.l_over_w_previous_frame, None);
+    let next = k
+        .l_over_w_next_frame
+        .expect("the next frame's check passes");
+    assert!(
+        (next / exact(&b) - 1.0).abs() < 0.05,
+        "{next} against {}",
+        exact(&b)
+    );
+    assert_eq!(k.passed().len(), 2);
+    let (lo, hi) = k.range(fit.l_over_w);
+    assert_eq!(hi, fit.l_over_w.max(g));
+    assert_eq!(lo, next);
+}
+
 fn write_frame(
     dir: &std::path::Path,
     n: u32,

@@ -166,6 +166,17 @@ pub fn run(args: SurfaceArgs) -> Result<(), CliError> {
             b["loop_covered"] = json!(g.loop_covered);
             b["points_on_loop"] = json!(g.points_on_loop);
         }
+        if let Some(k) = &res.barrel_checks {
+            let (lo, hi) = k.range(fit.l_over_w);
+            b["checks"] = json!({
+                "l_over_w_grid_shifted": k.l_over_w_grid_shifted,
+                "l_over_w_previous_frame": k.l_over_w_previous_frame,
+                "l_over_w_next_frame": k.l_over_w_next_frame,
+                "l_over_w_lo": lo,
+                "l_over_w_hi": hi,
+                "passed": k.passed().len(),
+            });
+        }
         barrel = b;
     }
     if let Some(note) = &res.barrel_note {

@@ -157,15 +157,17 @@ pub fn report_markdown(out: &Path, study: &Study, figures: &[Figure]) -> String 
         "## SPH scenarios: simulated barrels against the field and Mead and Black\n\n\
          Mead and Black's regression is a reference, not a truth (BRIEF section 7). \
          Agreement: the part of the fitted loop near a barrel point and the part of the points \
-         near the loop (a fit is kept at 0.8 and 0.85 or more, docs/barrel.md).\n\n\
-         | scenario | status | H_b sim (m) | l (m) | w (m) | theta (deg) | l/w | agreement (loop, points) | l/w in field range | theta in field range | field l/w mean | Mead-Black l/w (G) | runtime (s) |\n\
-         |---|---|---|---|---|---|---|---|---|---|---|---|---|"
+         near the loop (a fit is kept at 0.8 and 0.85 or more, docs/barrel.md). \
+         l/w range: over the barrel and the checks of it that pass (the same frame with the \
+         colour grid half a cell off, the frames before and after), with how many passed.\n\n\
+         | scenario | status | H_b sim (m) | l (m) | w (m) | theta (deg) | l/w | l/w range (checks) | agreement (loop, points) | l/w in field range | theta in field range | field l/w mean | Mead-Black l/w (G) | runtime (s) |\n\
+         |---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
     );
     let sph: Vec<&SummaryRow> = study.rows.iter().filter(|r| r.sph == "run").collect();
     for r in &sph {
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {} | {} | {} | {} | {}, {} | {} | {} | {} | {} ({}) | {:.1} |",
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {}, {} | {} | {} | {} | {} ({}) | {:.1} |",
             r.scenario,
             r.status,
             f(r.sim_height_m, 2),
@@ -173,6 +175,10 @@ pub fn report_markdown(out: &Path, study: &Study, figures: &[Figure]) -> String 
             f(r.sim_w_m, 2),
             f(r.sim_theta_deg, 1),
             f(r.sim_l_over_w, 2),
+            match (r.sim_l_over_w_lo, r.sim_l_over_w_hi, r.sim_l_over_w_checks) {
+                (Some(lo), Some(hi), Some(n)) => format!("{lo:.2} to {hi:.2} ({n} of 3)"),
+                _ => "–".into(),
+            },
             f(r.sim_loop_covered, 2),
             f(r.sim_points_on_loop, 2),
             b(r.sim_l_over_w_in_field_range),
@@ -184,7 +190,7 @@ pub fn report_markdown(out: &Path, study: &Study, figures: &[Figure]) -> String 
         );
     }
     if sph.is_empty() {
-        let _ = writeln!(s, "| (none in this output) | | | | | | | | | | | | |");
+        let _ = writeln!(s, "| (none in this output) | | | | | | | | | | | | | |");
     }
     let failed: Vec<&SummaryRow> = study.rows.iter().filter(|r| r.status == "failed").collect();
     let _ = writeln!(s, "\n## Failed scenarios\n");

@@ -900,6 +900,17 @@ pub fn fill_sim(
             row.sim_fit_rms_m = row.finite("sim_fit_rms_m", b.rms_m);
             row.sim_loop_covered = row.finite("sim_loop_covered", b.loop_covered);
             row.sim_points_on_loop = row.finite("sim_points_on_loop", b.points_on_loop);
+            let checks = crate::surface::run::BarrelChecks {
+                l_over_w_grid_shifted: b.l_over_w_grid_shifted,
+                l_over_w_previous_frame: b.l_over_w_previous_frame,
+                l_over_w_next_frame: b.l_over_w_next_frame,
+            };
+            if row.sim_l_over_w.is_some() {
+                let (lo, hi) = checks.range(b.l_over_w);
+                row.sim_l_over_w_lo = row.finite("sim_l_over_w_lo", lo);
+                row.sim_l_over_w_hi = row.finite("sim_l_over_w_hi", hi);
+                row.sim_l_over_w_checks = Some(checks.passed().len());
+            }
             if let Some(h) = row.sim_height_m.filter(|h| *h > 0.0) {
                 row.sim_l_over_h = row.finite("sim_l_over_h", b.length_m / h);
                 row.sim_w_over_h = row.finite("sim_w_over_h", b.width_m / h);

@@ -208,6 +208,16 @@ pub struct BarrelResult {
     pub loop_covered: f64,
     /// Fraction of the points near the loop.
     pub points_on_loop: f64,
+    /// l/w of the same frame with the colour grid half a cell off, when that fit passes
+    /// ([`crate::surface::run::BarrelChecks`]).
+    #[serde(default)]
+    pub l_over_w_grid_shifted: Option<f64>,
+    /// l/w of the overturned frame before, when its fit passes.
+    #[serde(default)]
+    pub l_over_w_previous_frame: Option<f64>,
+    /// l/w of the overturned frame after, when its fit passes.
+    #[serde(default)]
+    pub l_over_w_next_frame: Option<f64>,
     /// The barrel points fitted.
     pub points: Vec<[f64; 2]>,
 }
@@ -313,6 +323,7 @@ pub fn analyse_frames(
             let f = &res.frames[i];
             let cav = f.measures.as_ref().and_then(|m| m.cavity.as_ref());
             let c = b.cubic();
+            let checks = res.barrel_checks.unwrap_or_default();
             Some(BarrelResult {
                 a_m: c.a_m,
                 b_m: c.b_m,
@@ -328,6 +339,9 @@ pub fn analyse_frames(
                 closed: cav.is_some_and(|c| c.closed),
                 loop_covered: res.barrel_agreement.map_or(f64::NAN, |g| g.loop_covered),
                 points_on_loop: res.barrel_agreement.map_or(f64::NAN, |g| g.points_on_loop),
+                l_over_w_grid_shifted: checks.l_over_w_grid_shifted,
+                l_over_w_previous_frame: checks.l_over_w_previous_frame,
+                l_over_w_next_frame: checks.l_over_w_next_frame,
                 points: cav.map(|c| c.points.clone()).unwrap_or_default(),
             })
         }
@@ -400,7 +414,7 @@ pub fn run_surface(cache: &Cache, sph: &SphOutcome) -> Result<(SurfaceOutcome, b
             ahead_m: 0.5 * l,
         })
     });
-    h.str("surface-v5")
+    h.str("surface-v6")
         .str(&sph.hash)
         .f64(t_min_s)
         .f64(window.as_ref().map_or(0.0, |w| w.ahead_m))

@@ -92,6 +92,13 @@ pub struct SummaryRow {
     pub sim_loop_covered: Option<f64>,
     /// Fraction of the barrel points near the fitted loop.
     pub sim_points_on_loop: Option<f64>,
+    /// Smallest l/w over the barrel and its checks that passed (the grid half a cell off, the
+    /// frames before and after: [`crate::surface::run::BarrelChecks`]).
+    pub sim_l_over_w_lo: Option<f64>,
+    /// Largest l/w over the barrel and its checks that passed.
+    pub sim_l_over_w_hi: Option<f64>,
+    /// How many of the three checks passed (0 to 3).
+    pub sim_l_over_w_checks: Option<usize>,
     /// Mead and Black's l/w for `break_gradient` (BRIEF eq. 28): a reference, not a truth.
     pub mead_black_l_over_w: Option<f64>,
     /// `ok` (every stage, barrel fitted), `no-barrel` (overturned, no fit), `no-break` (SPH ran,
@@ -145,6 +152,9 @@ pub const COLUMNS: &[&str] = &[
     "sim_theta_in_field_range",
     "sim_loop_covered",
     "sim_points_on_loop",
+    "sim_l_over_w_lo",
+    "sim_l_over_w_hi",
+    "sim_l_over_w_checks",
 ];
 
 fn num(v: Option<f64>) -> String {
@@ -202,6 +212,10 @@ impl SummaryRow {
             flag(self.sim_theta_in_field_range),
             num(self.sim_loop_covered),
             num(self.sim_points_on_loop),
+            num(self.sim_l_over_w_lo),
+            num(self.sim_l_over_w_hi),
+            self.sim_l_over_w_checks
+                .map_or(String::new(), |n| n.to_string()),
         ]
     }
 

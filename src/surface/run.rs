@@ -12,6 +12,15 @@
 //! back; when none passes there is no barrel, and the note names the fit nearest to passing.
 //! (Session 21: at the standard preset, frames 0.25 s apart, one frame's fit gave l/w 2.38 and
 //! its neighbours' 0.63 and 0.48, the last two on shapes the loop does not follow.)
+//!
+//! **How firm the barrel is** ([`BarrelChecks`]). The kept barrel is measured again three
+//! ways, each kept only when it too passes the agreement test: the same frame with the
+//! colour grid half a cell off (the particles moved by half a cell in x and z: the
+//! extraction's own discretisation), and the overturned frames just before and just after it
+//! (the output interval: how fast the measured shape changes between outputs). Their spread is
+//! the measurement's uncertainty; a check that fails says the shape is not measurable there.
+//! (Session 22, the default study: standard, plain: the grid check 2.387 against 2.349, both
+//! neighbours refused; fine, plain: the frame before 2.82 against 2.76.)
 
 use std::path::Path;
 
@@ -50,6 +59,39 @@ pub struct FrameResult {
     pub measures: Option<FrameMeasures>,
 }
 
+/// The kept barrel measured again ([`analyse_frames`], module docs): l/w of each check whose
+/// fit passes the agreement test, `None` where it fails or there is no such frame.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct BarrelChecks {
+    /// The same frame with the colour grid half a cell off.
+    pub l_over_w_grid_shifted: Option<f64>,
+    /// The overturned frame before the barrel's frame (of the same overturning).
+    pub l_over_w_previous_frame: Option<f64>,
+    /// The overturned frame after it.
+    pub l_over_w_next_frame: Option<f64>,
+}
+
+impl BarrelChecks {
+    /// The l/w of the checks that passed.
+    pub fn passed(&self) -> Vec<f64> {
+        [
+            self.l_over_w_grid_shifted,
+            self.l_over_w_previous_frame,
+            self.l_over_w_next_frame,
+        ]
+        .into_iter()
+        .flatten()
+        .collect()
+    }
+
+    /// Smallest and largest l/w over `l_over_w` (the barrel's own) and the checks that passed.
+    pub fn range(&self, l_over_w: f64) -> (f64, f64) {
+        self.passed()
+            .into_iter()
+            .fold((l_over_w, l_over_w), |(a, b), v| (a.min(v), b.max(v)))
+    }
+}
+
 /// The result of [`analyse_run`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunAnalysis {
@@ -67,6 +109,8 @@ pub struct RunAnalysis {
     pub barrel_agreement: Option<LoopAgreement>,
     /// Why no barrel was fitted although the wave overturned (e.g. the fit failed).
     pub barrel_note: Option<String>,
+    /// The kept barrel measured again ([`BarrelChecks`]); `None` without a barrel.
+    pub barrel_checks: Option<BarrelChecks>,
 }
 
 /// Surface and measures of one frame.
@@ -115,13 +159,25 @@ pub fn analyse_frames(
     params: &SurfaceParams,
     fit: &BarrelFitParams,
 ) -> Result<RunAnalysis, SurfaceError> {
+    let overturned = |f: &FrameResult| f.measures.as_ref().is_some_and(|m| m.overturning.is_some());
     let mut out = Vec::new();
+    // the particles of the first overturning's frames, for the barrel's grid check
+    let mut kept: Vec<(usize, ParticleFrame)> = Vec::new();
+    let mut first = None;
+    let mut first_ended = false;
     for f in frames {
         let (n, frame) = f?;
-        out.push(analyse_frame(n, &frame, method, params)?);
+        let r = analyse_frame(n, &frame, method, params)?;
+        if !first_ended {
+            if overturned(&r) {
+                first.get_or_insert(out.len());
+                kept.push((out.len(), frame));
+            } else if first.is_some() {
+                first_ended = true;
+            }
+        }
+        out.push(r);
     }
-    let overturned = |f: &FrameResult| f.measures.as_ref().is_some_and(|m| m.overturning.is_some());
-    let first = out.iter().position(overturned);
     let cavity_points = |i: usize| -> Vec<[f64; 2]> {
         out[i]
             .measures
@@ -208,6 +264,44 @@ pub fn analyse_frames(
             (None, false) => errors.join("; "),
         });
     }
+    let barrel_checks = match (barrel_frame, barrel.is_some()) {
+        (Some(i), true) => {
+            let passing = |pts: &[[f64; 2]]| -> Option<f64> {
+                let b = fit_barrel(pts, fit).ok()?;
+                loop_agreement(&b, pts).passes().then_some(b.l_over_w)
+            };
+            // a neighbour of the same overturning, with a cavity of at least 5 points
+            let neighbour = |j: usize| -> Option<f64> {
+                let f = out.get(j)?;
+                if j < first? || !overturned(f) || kept.iter().all(|(k, _)| *k != j) {
+                    return None;
+                }
+                let pts = cavity_points(j);
+                (pts.len() >= 5).then(|| passing(&pts)).flatten()
+            };
+            let grid_shifted = kept
+                .iter()
+                .find(|(k, _)| *k == i)
+                .filter(|_| method == SurfaceMethod::Contour)
+                .and_then(|(_, frame)| {
+                    let half = 0.5 * params.cell_dp * frame.dp_m;
+                    let mut moved = frame.clone();
+                    for p in moved.positions.iter_mut() {
+                        p[0] += half;
+                        p[1] += half;
+                    }
+                    let r = analyse_frame(out[i].frame, &moved, method, params).ok()?;
+                    let pts = r.measures?.cavity?.points;
+                    (pts.len() >= 5).then(|| passing(&pts)).flatten()
+                });
+            Some(BarrelChecks {
+                l_over_w_grid_shifted: grid_shifted,
+                l_over_w_previous_frame: i.checked_sub(1).and_then(neighbour),
+                l_over_w_next_frame: neighbour(i + 1),
+            })
+        }
+        _ => None,
+    };
     Ok(RunAnalysis {
         frames: out,
         first_overturning: first,
@@ -215,6 +309,7 @@ pub fn analyse_frames(
         barrel,
         barrel_agreement,
         barrel_note,
+        barrel_checks,
     })
 }
 
