@@ -203,6 +203,17 @@ pub fn run(args: SurfaceArgs) -> Result<(), CliError> {
                 broke["barrel"]["width_m"],
                 broke["barrel"]["theta_deg"]
             );
+            if let (Some(fit), Some(k)) = (&res.barrel, &res.barrel_checks) {
+                let (lo, hi) = k.range(fit.l_over_w);
+                println!(
+                    "barrel l/w {:.3}: {:.3} to {:.3} over the {} of 3 checks that pass \
+                     (grid half a cell off, frames before and after)",
+                    fit.l_over_w,
+                    lo,
+                    hi,
+                    k.passed().len()
+                );
+            }
         }
         println!(
             "wrote surface.csv, crest_track.csv, overturning.csv in {}",
