@@ -82,8 +82,10 @@ impl SphInputs {
         // (v2, session 3: wave cases at h = 2 dp, overturning searched within half a
         // wavelength ahead of the crest; v3, session 5: the analysed crest followed on its
         // predicted path, peak_* scalars; v4, session 6: only an open lip is overturning,
-        // bed_friction_cf key)
-        h.str("sph/profile").str("v4").bytes(&bytes);
+        // bed_friction_cf key; v5, session 22: the breaking tracker's colour grid on whole
+        // cells from the origin. Sessions 11-20 changed the solver without a bump: the
+        // droplet rule, each pair evaluated once; v5 retires those caches too)
+        h.str("sph/profile").str("v5").bytes(&bytes);
         for (k, v) in self.overrides().iter().skip(1) {
             h.str(k).str(v);
         }
