@@ -163,6 +163,12 @@ fn issue_9_default_study_end_to_end_at_draft_and_standard() {
         if r[c("status")] == "ok" {
             let lw: f64 = r[c("sim_l_over_w")].parse().unwrap();
             assert!(lw > 0.5 && lw < 10.0, "{lw}");
+            // the range over the barrel's checks holds the barrel (docs/barrel.md step 6)
+            let v = |n: &str| r[c(n)].parse::<f64>().unwrap();
+            let (lo, hi) = (v("sim_l_over_w_lo"), v("sim_l_over_w_hi"));
+            let checks = v("sim_l_over_w_checks");
+            eprintln!("{fidelity}: l/w {lw:.3}, {lo:.3} to {hi:.3} over {checks} checks");
+            assert!(lo <= lw && lw <= hi && (0.0..=3.0).contains(&checks));
         } else {
             assert!(!r[c("diagnosis")].is_empty());
         }
