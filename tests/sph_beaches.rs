@@ -433,7 +433,10 @@ fn num(m: &serde_json::Map<String, serde_json::Value>, k: &str) -> f64 {
 /// air (a closed pocket from 8.18 s); bed layer 0.96; 16,338 particles, 1,050 s CPU (as this
 /// test, on 2 threads: the same run to the digit, 1,100 s sharing the machine). Session 20,
 /// the wave cases' renormalised default, as this test: the open lip at 8.025 s, x 5.104 m,
-/// H_b/h_b 1.022, plunging, bed layer 0.98: passes.
+/// H_b/h_b 1.022, plunging, bed layer 0.98: passes. Session 22, the breaking tracker's colour
+/// grid on whole cells from the origin, as this test: the open lip at 8.025 s, x 5.1037 m,
+/// H_b/h_b 1.0224, plunging: unchanged to four digits, passes (1,826 s, sharing the machine
+/// with a 1-thread run).
 #[test]
 #[ignore = "slow: 16,300 particles over 9.6 s, about 12 minutes on 2 threads (18 sharing them)"]
 fn issue_6_plane_beach_1_15_train_plunges_in_the_breaker_index_band() {
