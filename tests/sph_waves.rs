@@ -199,6 +199,10 @@ fn issue_6_cnoidal_train_alpha_0_2() {
     verify("0.2", "0.015");
 }
 
+/// Session 22 (CLI, the renormalised default): 20 per depth as this test, celerity -0.08 %,
+/// samples [0.873, 1.041] (short); 40 per depth (dp 0.0075 m, 74,680 particles, 5,546 s CPU),
+/// -0.01 %, [0.895, 1.027], per-period means [0.951, 1.0]: the crests hardly decay there but
+/// each dips once as a disturbance from the far end passes it (docs/verification.md).
 #[test]
 #[ignore]
 fn issue_6_cnoidal_train_alpha_0_4() {
