@@ -81,6 +81,234 @@ fn issue_6_cnoidal_tank_rejects_bad_keys() {
     assert!(build_case("cnoidal-tank", &sets(&[("alpha", "-1")])).is_err());
 }
 
+#[test]
+fn issue_6_cnoidal_tank_tapers_the_initial_train_to_still_water_over_the_damping_zone() {
+    // The default `initial_taper = damping`: outside the damping zone (x <= 11 m in the
+    // default 14 m tank with 1.5 wavelengths of damping) every particle moves with the stream
+    // function's velocity at its place, as without the taper; inside it with that velocity
+    // times the half cosine weight 0.5 (1 + cos(pi s)), s = (x - 11) / 3; at the end wall the
+    // water is still and level and its density the still tank's. (Without the taper the
+    // damping zone stops the train it holds at t = 0 and sends a disturbance back along the
+    // tank: session 23's x-t diagram of the surface at 40 per depth.) The columns are
+    // stretched to span the tank, so the lattice outside the zone moves by a fraction of a
+    // spacing with the zone's volume: it is compared by count only.
+    let dp = 0.03;
+    let kv = |taper: &str| {
+        case(&[
+            ("alpha", "0.4"),
+            ("dp_m", "0.03"),
+            ("initial_taper", taper),
+            ("threads", "1"),
+        ])
+    };
+    let (on, off) = (kv("damping"), kv("none"));
+    let default = case(&[("alpha", "0.4"), ("dp_m", "0.03"), ("threads", "1")]);
+    assert_eq!(
+        default.world.fluid.x, on.world.fluid.x,
+        "damping is the default"
+    );
+    let (a, b) = (&on.world.fluid, &off.world.fluid);
+    let wave = reference_wave(0.3, 0.4, 2.0).unwrap();
+    let (x_damp, length) = (11.0, 14.0);
+    let before =
+        |f: &surfbreak::sph::ParticleSet| (0..f.len()).filter(|&i| f.x[i] < x_damp - dp).count();
+    assert!(before(a) > 3000);
+    assert!(
+        before(a).abs_diff(before(b)) <= 10,
+        "{} particles before the zone with the taper, {} without",
+        before(a),
+        before(b)
+    );
+    // without the taper the zone moves with the train
+    let zone_speed = |f: &surfbreak::sph::ParticleSet| {
+        (0..f.len())
+            .filter(|&i| f.x[i] > length - 0.5)
+            .map(|i| f.u[i].abs())
+            .fold(0.0, f64::max)
+    };
+    assert!(zone_speed(b) > 0.2, "untapered end speed {}", zone_speed(b));
+    // over the last 0.5 m the weight is at most 0.067 and the train's largest speed is
+    // 0.50 m/s (measured 0.0069 and 0.496 m/s)
+    assert!(zone_speed(a) < 0.034, "tapered end speed {}", zone_speed(a));
+    let (mut n_zone, mut top_end) = (0, f64::NEG_INFINITY);
+    for i in 0..a.len() {
+        let s = ((a.x[i] - x_damp) / (length - x_damp)).clamp(0.0, 1.0);
+        let f = 0.5 * (1.0 + (std::f64::consts::PI * s).cos());
+        n_zone += usize::from(s > 0.0);
+        let (u, w) = wave.velocity(a.x[i], a.z[i] - 0.3, 0.0);
+        assert!(
+            (a.u[i] - f * u).abs() < 1e-12 && (a.w[i] - f * w).abs() < 1e-12,
+            "particle at ({}, {}): u {} w {} against {} x ({u}, {w})",
+            a.x[i],
+            a.z[i],
+            a.u[i],
+            a.w[i],
+            f
+        );
+        if a.x[i] > length - dp {
+            top_end = top_end.max(a.z[i]);
+        }
+    }
+    assert!(n_zone > 500, "{n_zone} particles in the zone");
+    // the last column's top particle stands half a spacing under the still level (+- the
+    // weight's residual 0.5 (1 + cos(pi (1 - dp/2/3))) H < 1e-4 m)
+    assert!(
+        (top_end - (0.3 - 0.5 * dp)).abs() < 0.1 * dp,
+        "top particle at the end wall {top_end}"
+    );
+    // ... and its densities are the still tank's (generation = piston: hydrostatic), to the
+    // weight's residual (~1e-7 of rho0)
+    let still = case(&[
+        ("alpha", "0.4"),
+        ("dp_m", "0.03"),
+        ("generation", "piston"),
+        ("threads", "1"),
+    ]);
+    let last = |f: &surfbreak::sph::ParticleSet| -> Vec<(f64, f64)> {
+        let mut v: Vec<(f64, f64)> = (0..f.len())
+            .filter(|&i| f.x[i] > length - dp)
+            .map(|i| (f.z[i], f.rho[i]))
+            .collect();
+        v.sort_by(|p, q| p.0.total_cmp(&q.0));
+        v
+    };
+    let (la, ls) = (last(a), last(&still.world.fluid));
+    assert_eq!(la.len(), ls.len());
+    assert!(la.len() >= 9);
+    for (p, q) in la.iter().zip(&ls) {
+        assert!(
+            (p.0 - q.0).abs() < 1e-4 && (p.1 / q.1 - 1.0).abs() < 1e-6,
+            "end column z {} rho {} against the still tank's z {} rho {}",
+            p.0,
+            p.1,
+            q.0,
+            q.1
+        );
+    }
+    let e = build_case("cnoidal-tank", &sets(&[("initial_taper", "yes")])).unwrap_err();
+    assert!(e.to_string().contains("initial_taper"), "{e}");
+}
+
+#[test]
+fn issue_6_relaxation_zone_relaxes_velocities_to_the_stream_function() {
+    // The default zone of the initial train: [0, 2] m, rate 5 omega at the paddle falling as
+    // the square of the distance to the zone's end. From rest, one relaxation over dt gives
+    // every particle in the zone v = v_target (1 - exp(-r s^2 dt)) with v_target the stream
+    // function's velocity at the particle at the step's end (at the surface above it), leaves
+    // the rest at rest, and books the kinetic energy given as work done on the fluid.
+    let mut c = case(&[("alpha", "0.4"), ("dp_m", "0.03"), ("threads", "1")]);
+    let w = &mut c.world;
+    assert_eq!(w.relaxation.len(), 1);
+    let wave = reference_wave(0.3, 0.4, 2.0).unwrap();
+    let rate = 5.0 * 2.0 * std::f64::consts::PI / wave.period_s;
+    for v in w.fluid.u.iter_mut().chain(w.fluid.w.iter_mut()) {
+        *v = 0.0;
+    }
+    let (t, dt) = (0.3, 2e-3);
+    let work0 = w.wall_work_j;
+    let given = w.apply_relaxation(t, dt);
+    let f = &w.fluid;
+    let m = w.consts.mass;
+    let (mut n, mut ke) = (0, 0.0);
+    for i in 0..f.len() {
+        let s = ((2.0 - f.x[i]) / 2.0).clamp(0.0, 1.0);
+        let a = 1.0 - (-rate * s * s * dt).exp();
+        let zw = (f.z[i] - 0.3).min(wave.eta(f.x[i], t));
+        let (u, v) = wave.velocity(f.x[i], zw, t);
+        assert!(
+            (f.u[i] - a * u).abs() < 1e-12 && (f.w[i] - a * v).abs() < 1e-12,
+            "particle at ({}, {}): ({}, {}) against {a} x ({u}, {v})",
+            f.x[i],
+            f.z[i],
+            f.u[i],
+            f.w[i]
+        );
+        n += usize::from(s > 0.0);
+        ke += 0.5 * m * (f.u[i] * f.u[i] + f.w[i] * f.w[i]);
+    }
+    assert!(n > 500, "{n} particles in the zone");
+    assert!(
+        ke > 0.0 && (given - ke).abs() < 1e-12 * ke,
+        "{given} vs {ke}"
+    );
+    assert!((w.wall_work_j - work0 - given).abs() < 1e-12 * ke);
+    let e = build_case("cnoidal-tank", &sets(&[("relaxation_wavelengths", "-1")])).unwrap_err();
+    assert!(e.to_string().contains("relaxation_wavelengths"), "{e}");
+    // the bare wavemaker has none unless asked
+    let p = case(&[("generation", "piston"), ("dp_m", "0.03")]);
+    assert!(p.world.relaxation.is_empty());
+}
+
+/// Mean heights (m) of the used samples of the crests that stood in the tank at t = 0 and of
+/// those the wavemaker made.
+fn initial_and_made_heights(kv: &[(&str, &str)]) -> (f64, f64) {
+    let mut c = case(kv);
+    let s = run(&mut c, &RunOptions::default(), None).expect("runs");
+    let p = c
+        .probe
+        .as_any()
+        .downcast_ref::<CnoidalProbe>()
+        .expect("a cnoidal probe");
+    let summary = p.summary(&s.state.probe);
+    let (mut a, mut b) = (Vec::new(), Vec::new());
+    for tr in summary.tracks.iter().filter(|t| t.is_used()) {
+        let v = if tr.samples[0].0 == 0.0 {
+            &mut a
+        } else {
+            &mut b
+        };
+        v.extend(tr.used.iter().map(|&i| tr.samples[i].2));
+    }
+    assert!(
+        a.len() > 20 && b.len() > 20,
+        "{} and {} samples",
+        a.len(),
+        b.len()
+    );
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
+    eprintln!(
+        "cnoidal-tank {kv:?}: initial crests {:.5} m ({} samples), made {:.5} m ({} samples), theory {:.5} m",
+        mean(&a),
+        a.len(),
+        mean(&b),
+        b.len(),
+        p.crest_theory_m
+    );
+    (mean(&a), mean(&b))
+}
+
+#[test]
+fn issue_6_relaxation_zone_makes_the_crests_the_piston_makes_too_low() {
+    // Goring's piston moves the whole depth at the train's depth-averaged speed; at the
+    // study's k h = 0.94 the train it makes has free waves besides the target and its crests
+    // come out low (8-9 % at 40 per depth, session 22). A relaxation zone over the first
+    // wavelength (`relaxation_wavelengths = 1`) gives the flow the stream function's vertical
+    // structure: the crests made during the run are then as high as those that stood in the
+    // tank at t = 0 (same places, same windows, same numerical decay), which they are not
+    // without it. H/h = 0.4 at 8 per depth in a 10 m tank, three periods of analysis
+    // (session 23: made over initial 1.012 with the zone, 0.877 without; the band of 4 %
+    // allows for the samples' jitter at this resolution, a third of the piston's deficit).
+    let kv = |n: &'static str| {
+        [
+            ("generation", "initial"),
+            ("alpha", "0.4"),
+            ("dp_m", "0.0375"),
+            ("tank_length_m", "10"),
+            ("damping_wavelengths", "1"),
+            ("periods", "3"),
+            ("relaxation_wavelengths", n),
+            ("threads", "1"),
+        ]
+    };
+    let (a1, b1) = initial_and_made_heights(&kv("1"));
+    let (a0, b0) = initial_and_made_heights(&kv("0"));
+    assert!(
+        (b1 / a1 - 1.0).abs() < 0.04,
+        "with the zone: made {b1} against {a1}"
+    );
+    assert!(b0 / a0 < 0.92, "piston alone: made {b0} against {a0}");
+}
+
 /// Run the case and return its scalars (and print the numbers a report needs).
 fn train(kv: &[(&str, &str)]) -> serde_json::Map<String, serde_json::Value> {
     let mut c = case(kv);
@@ -118,7 +346,10 @@ fn issue_6_cnoidal_train_coarse() {
     // with the top-particle surface; [0.770, 1.021] with the volume surface of
     // `crest::volume_profile`, 2026-12-14), so the heights are only checked to stay within
     // [0.6, 1.2]: the 5 % of the issue is for the verification runs (not met yet, see the
-    // issue-6 note).
+    // issue-6 note). Session 23, the renormalised default: untapered and without the
+    // relaxation zone -0.01 %, [0.864, 1.031]; with the taper of the initial train over the
+    // damping zone -0.23 %, [0.916, 1.042]; with the taper and the relaxation zone (both now
+    // the defaults) -0.06 %, [0.904, 1.031].
     let s = train(&[
         ("alpha", "0.4"),
         ("dp_m", "0.0375"),

@@ -38,6 +38,7 @@ impl SphWorld {
             self.dissipated_j += self.apply_shifting(dt);
             self.apply_settling();
             self.apply_damping(dt);
+            self.apply_relaxation(t0 + dt, dt);
             self.step += 1;
             self.t_s += dt;
             self.dt_s = dt;

@@ -28,6 +28,7 @@ pub mod kernel;
 pub mod neighbours;
 pub mod params;
 pub mod particles;
+pub mod relaxation;
 pub mod run;
 pub mod shifting;
 pub mod timestep;
@@ -44,5 +45,6 @@ pub use params::{
     WallPressure,
 };
 pub use particles::{ParticleKind, ParticleSet};
+pub use relaxation::RelaxationZone;
 pub use run::{RunOptions, RunSummary, run};
 pub use world::SphWorld;

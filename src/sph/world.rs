@@ -61,6 +61,8 @@ pub struct SphWorld {
     pub container: Option<Container>,
     /// Absorbing zones (wave tanks), applied after every step.
     pub damping: Vec<super::DampingZone>,
+    /// Generating relaxation zones (wave tanks), applied after every step after the damping.
+    pub relaxation: Vec<super::RelaxationZone>,
     /// Derived constants of the rate pass.
     pub consts: Constants,
     /// Simulated time, s.
@@ -215,6 +217,7 @@ impl SphWorld {
             grid,
             container: None,
             damping: Vec::new(),
+            relaxation: Vec::new(),
             consts,
             t_s: 0.0,
             step: 0,

@@ -19,8 +19,23 @@
 //!   velocity the train already has there), so no disturbance starts at the wall. Every crest
 //!   is of permanent form from the start; only the initial adjustment of the discrete state
 //!   (the first period is left out of the statistics) and the two ends are not.
+//!   A relaxation zone over the first `relaxation_wavelengths` (default 1) wavelengths
+//!   ([`crate::sph::RelaxationZone`], rate 5 omega at the paddle, falling as the square of the
+//!   distance to 0 at the zone's end) relaxes the fluid's velocity to the stream function's:
+//!   the piston alone moves the whole depth at one speed, and at k h = 0.94 the train it makes
+//!   carries free waves (its crests beat every ~1.8 m) and comes out 8-9 % low at 40 particles
+//!   per depth (12 % at 8 per depth, test `issue_6_relaxation_zone_makes_the_crests_the_piston_
+//!   makes_too_low`); with the zone the crests it makes are as high as those that stood in the
+//!   tank. `relaxation_wavelengths = 0` leaves the piston alone.
+//!   With `initial_taper = damping` (the default) the train's elevation, velocity and dynamic
+//!   pressure are weighted by a half cosine from 1 at the start of the absorbing zone to 0 at
+//!   the end wall, so the zone starts still and level; with `none` the train runs to the wall.
+//!   Untapered, the zone stops the train it holds at t = 0 and sends a disturbance back up the
+//!   tank at about the crests' speed: at 40 particles per depth it is the largest change of
+//!   the interior crests (each dips once by up to 10 %, session 23).
 //! * `piston`: still water and the piston with a cosine ramp over `ramp_periods` periods
-//!   (default 2). The crests made during the ramp and the front of the train are not
+//!   (default 2), without a relaxation zone unless `relaxation_wavelengths` asks for one (its
+//!   target then ramps with the piston). The crests made during the ramp and the front of the train are not
 //!   permanent: only crests made more than one period after the ramp count, and the run is
 //!   longer (about `ramp + x_lo / c + (1 + periods) T`).
 //!
@@ -32,9 +47,9 @@
 //!
 //! An absorbing zone ([`crate::sph::DampingZone`], rate 5 omega) covers the last
 //! `damping_wavelengths` (default 1.5) wavelengths. The interior region is
-//! `[x_lo, x_hi] = [L, x_damp - L/2]`: a wavelength away from the paddle (its evanescent
-//! near field, and the vertical structure of the flow that a piston does not reproduce) and
-//! half a wavelength before the damping zone (whose partial reflection starts there). Every
+//! `[x_lo, x_hi] = [max(L, relaxation zone), x_damp - L/2]`: a wavelength away from the paddle
+//! (its evanescent near field, and the vertical structure of the flow that a piston does not
+//! reproduce), past the relaxation zone, and half a wavelength before the damping zone (whose partial reflection starts there). Every
 //! crest is tracked (crests are the highest point of each run of surface columns that rises above half
 //! the theoretical crest elevation and ends under the still-water level, refined by a parabola over the top 10 % of the wave
 //! height); a crest's samples are used when it is in the interior region within the analysis
@@ -54,7 +69,8 @@
 //! `crest_height_period_ratio_min/max` (each crest's mean height over each whole period of its
 //! used samples over that of its first period: the decay without the sample jitter),
 //! `crest_height_ratio_min/max` (every used sample's height over its crest's height at its start,
-//! the mean of its first three used samples), `crest_height_theory_m`, `crest_height_mean_m`
+//! the mean of its first three used samples), `relaxation_zone_m` (`[paddle end, zone end]` or
+//! null), `crest_height_theory_m`, `crest_height_mean_m`
 //! (mean over used samples), `crests_tracked`, `crests_used`, `generation`, `period_s`,
 //! `wavelength_m`, `paddle_stroke_m`.
 
@@ -67,7 +83,7 @@ use super::{
 };
 use crate::sph::boundary::BoundaryMotion;
 use crate::sph::world::Container;
-use crate::sph::{DampingZone, ParticleSet, SphError, SphParams, SphWorld, Tait};
+use crate::sph::{DampingZone, ParticleSet, RelaxationZone, SphError, SphParams, SphWorld, Tait};
 use crate::waves::streamfunction::WaveLength;
 use crate::waves::{MeanCurrent, StreamFunctionParams, StreamFunctionWave, WaveKinematics};
 
@@ -84,6 +100,8 @@ pub(super) const SPEC: CaseSpec = CaseSpec {
         "damping_wavelengths",
         "ramp_periods",
         "lattice",
+        "initial_taper",
+        "relaxation_wavelengths",
     ],
     defaults,
     build,
@@ -468,11 +486,18 @@ impl CaseProbe for CnoidalProbe {
 
     fn scalars(
         &self,
-        _w: &SphWorld,
+        w: &SphWorld,
         rows: &[Vec<f64>],
     ) -> serde_json::Map<String, serde_json::Value> {
         let s = self.summary(rows);
         let mut m = serde_json::Map::new();
+        // the generating relaxation zone's extent along x (full rate at the first value), m
+        m.insert(
+            "relaxation_zone_m".into(),
+            w.relaxation.first().map_or(serde_json::Value::Null, |z| {
+                serde_json::json!([z.profile.x_end_m, z.profile.x_start_m])
+            }),
+        );
         m.insert(
             "generation".into(),
             match self.generation {
@@ -632,10 +657,45 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
             ));
         }
     };
+    // a relaxation zone over the first wavelength by default for the initial train; none
+    // for `piston`, which is there to verify the bare wavemaker
+    let n_relax = k.number(
+        "relaxation_wavelengths",
+        match generation {
+            Generation::Initial => 1.0,
+            Generation::Piston => 0.0,
+        },
+    )?;
+    if !(0.0..=3.0).contains(&n_relax) {
+        return Err(SphError::invalid(
+            "relaxation_wavelengths",
+            format!("expected 0 (no relaxation zone) to 3 wavelengths, got {n_relax}"),
+        ));
+    }
+    let taper = match k.raw("initial_taper").map(str::trim) {
+        None | Some("damping") => true,
+        Some("none") => false,
+        Some(v) => {
+            return Err(SphError::invalid(
+                "initial_taper",
+                format!("expected damping or none, got {v:?}"),
+            ));
+        }
+    };
     let wave = reference_wave(depth, alpha, wl)?;
     let (c, t_p) = (wave.celerity_m_s, wave.period_s);
     let x_damp = length - n_damp * wl;
-    let interior = [wl, x_damp - 0.5 * wl];
+    // the initial train's weight: 1 up to the damping zone, a half cosine to 0 at the end wall
+    // (`initial_taper = damping`), or 1 everywhere (`none`)
+    let weight = |x: f64| {
+        if !taper || x <= x_damp {
+            1.0
+        } else {
+            let s = ((x - x_damp) / (length - x_damp)).min(1.0);
+            0.5 * (1.0 + (std::f64::consts::PI * s).cos())
+        }
+    };
+    let interior = [wl.max(n_relax * wl), x_damp - 0.5 * wl];
     if interior[1] - interior[0] < 2.0 * wl {
         return Err(SphError::invalid(
             "tank_length_m",
@@ -670,8 +730,21 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
     let rho0 = eos.rho0;
     // tank coordinates: bed z = 0, mean level z = depth; wave coordinates x = x_tank at t = 0
     let surface = |x: f64| match generation {
-        Generation::Initial => depth + wave.eta(x, 0.0),
+        Generation::Initial => depth + weight(x) * wave.eta(x, 0.0),
         Generation::Piston => depth,
+    };
+    // the initial train's pressure: hydrostatic under the (tapered) surface plus the weighted
+    // dynamic part of the stream function's pressure (evaluated at or below its own surface)
+    let pressure = |x: f64, z: f64| {
+        let f = weight(x);
+        if f == 1.0 {
+            return rho0 * wave.pressure_over_density(x, z - depth, 0.0);
+        }
+        let hydro = rho0 * g * (surface(x) - z);
+        let zw = z.min(depth + wave.eta(x, 0.0));
+        let dynamic = rho0 * wave.pressure_over_density(x, zw - depth, 0.0)
+            - rho0 * g * (depth + wave.eta(x, 0.0) - zw);
+        hydro + f * dynamic
     };
     let mut fluid = ParticleSet::default();
     // the initial lattice (surface_fill::Lattice; default still, as the channel's)
@@ -680,8 +753,8 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
     push_columns(&mut fluid, &cols, |x, z| match generation {
         Generation::Initial => {
             let (u, w) = wave.velocity(x, z - depth, 0.0);
-            let p = rho0 * wave.pressure_over_density(x, z - depth, 0.0);
-            (u, w, eos.density(p.max(0.0)))
+            let f = weight(x);
+            (f * u, f * w, eos.density(pressure(x, z).max(0.0)))
         }
         Generation::Piston => (0.0, 0.0, hydrostatic_density(&eos, g, depth, z)),
     });
@@ -715,9 +788,7 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
     let rho_w = |x: f64, z: f64| {
         let xc = x.clamp(0.0, length);
         match generation {
-            Generation::Initial if z < surface(xc) => {
-                eos.density((rho0 * wave.pressure_over_density(xc, z - depth, 0.0)).max(0.0))
-            }
+            Generation::Initial if z < surface(xc) => eos.density(pressure(xc, z).max(0.0)),
             _ => hydrostatic_density(&eos, g, surface(xc), z),
         }
     };
@@ -764,6 +835,18 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
         x_end_m: length,
         rate_per_s: 5.0 * 2.0 * std::f64::consts::PI / t_p,
     });
+    if n_relax > 0.0 {
+        w.relaxation.push(RelaxationZone {
+            profile: DampingZone {
+                x_start_m: n_relax * wl,
+                x_end_m: 0.0,
+                rate_per_s: 5.0 * 2.0 * std::f64::consts::PI / t_p,
+            },
+            wave: std::sync::Arc::new(wave.clone()),
+            mean_level_m: depth,
+            ramp_s,
+        });
+    }
     // parabola window: the distance from the crest where the theory's surface is 10 % of H
     // below the crest
     let mut win = dp;
