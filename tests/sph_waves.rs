@@ -239,16 +239,25 @@ fn issue_6_relaxation_zone_relaxes_velocities_to_the_stream_function() {
     assert!(p.world.relaxation.is_empty());
 }
 
+/// Build and run the tank with these keys.
+fn run_case(kv: &[(&str, &str)]) -> (Case, surfbreak::sph::run::RunSummary) {
+    let mut c = case(kv);
+    let s = run(&mut c, &RunOptions::default(), None).expect("runs");
+    (c, s)
+}
+
+fn cnoidal_probe(c: &Case) -> &CnoidalProbe {
+    c.probe
+        .as_any()
+        .downcast_ref::<CnoidalProbe>()
+        .expect("a cnoidal probe")
+}
+
 /// Mean heights (m) of the used samples of the crests that stood in the tank at t = 0 and of
 /// those the wavemaker made.
 fn initial_and_made_heights(kv: &[(&str, &str)]) -> (f64, f64) {
-    let mut c = case(kv);
-    let s = run(&mut c, &RunOptions::default(), None).expect("runs");
-    let p = c
-        .probe
-        .as_any()
-        .downcast_ref::<CnoidalProbe>()
-        .expect("a cnoidal probe");
+    let (c, s) = run_case(kv);
+    let p = cnoidal_probe(&c);
     let summary = p.summary(&s.state.probe);
     let (mut a, mut b) = (Vec::new(), Vec::new());
     for tr in summary.tracks.iter().filter(|t| t.is_used()) {
@@ -311,13 +320,8 @@ fn issue_6_relaxation_zone_makes_the_crests_the_piston_makes_too_low() {
 
 /// Run the case and return its scalars (and print the numbers a report needs).
 fn train(kv: &[(&str, &str)]) -> serde_json::Map<String, serde_json::Value> {
-    let mut c = case(kv);
-    let s = run(&mut c, &RunOptions::default(), None).expect("runs");
-    let p = c
-        .probe
-        .as_any()
-        .downcast_ref::<CnoidalProbe>()
-        .expect("a cnoidal probe");
+    let (c, s) = run_case(kv);
+    let p = cnoidal_probe(&c);
     eprintln!(
         "cnoidal-tank {kv:?}: {} fluid particles, c = {:?} vs {:.4} m/s (error {:?}), height ratio [{:?}, {:?}], {} of {} crests used, crest {:?} m vs theory {:.4} m",
         s.particles,
