@@ -85,9 +85,13 @@ fn issue_6_cnoidal_tank_rejects_bad_keys() {
 fn issue_6_cnoidal_tank_tapers_the_initial_train_to_still_water_over_the_damping_zone() {
     // The default `initial_taper = damping`: outside the damping zone (x <= 11 m in the
     // default 14 m tank with 1.5 wavelengths of damping) every particle moves with the stream
-    // function's velocity at its place, as without the taper; inside it with that velocity
-    // times the half cosine weight 0.5 (1 + cos(pi s)), s = (x - 11) / 3; at the end wall the
-    // water is still and level and its density the still tank's. (Without the taper the
+    // function's velocity at its place, as without the taper; inside it with the velocity of
+    // the stream function psi times the half cosine weight f = 0.5 (1 + cos(pi s)),
+    // s = (x - 11) / 3: (f u, f w - f' psi), psi integrated here independently; the flow so
+    // has no divergence, and the SPH density rate in the zone stays at the lattice's own
+    // level (a taper of u and w alone gave a median |drho/dt| of 66 kg/m^3/s at 20 per depth,
+    // 85 times the untapered train's 0.78); at the end wall the water is still and level and
+    // its density the still tank's. (Without the taper the
     // damping zone stops the train it holds at t = 0 and sends a disturbance back along the
     // tank: session 23's x-t diagram of the surface at 40 per depth.) The columns are
     // stretched to span the tank, so the lattice outside the zone moves by a fraction of a
@@ -134,22 +138,63 @@ fn issue_6_cnoidal_tank_tapers_the_initial_train_to_still_water_over_the_damping
     for i in 0..a.len() {
         let s = ((a.x[i] - x_damp) / (length - x_damp)).clamp(0.0, 1.0);
         let f = 0.5 * (1.0 + (std::f64::consts::PI * s).cos());
+        let slope =
+            -0.5 * std::f64::consts::PI / (length - x_damp) * (std::f64::consts::PI * s).sin();
         n_zone += usize::from(s > 0.0);
         let (u, w) = wave.velocity(a.x[i], a.z[i] - 0.3, 0.0);
+        // psi = int_bed^z u dz' by Simpson's rule on 400 intervals
+        let psi = if s > 0.0 {
+            let (z0, z1, n) = (-0.3, a.z[i] - 0.3, 400);
+            let hz = (z1 - z0) / n as f64;
+            (0..=n)
+                .map(|j| {
+                    let c = if j == 0 || j == n {
+                        1.0
+                    } else if j % 2 == 1 {
+                        4.0
+                    } else {
+                        2.0
+                    };
+                    c * wave.velocity(a.x[i], z0 + j as f64 * hz, 0.0).0
+                })
+                .sum::<f64>()
+                * hz
+                / 3.0
+        } else {
+            0.0
+        };
         assert!(
-            (a.u[i] - f * u).abs() < 1e-12 && (a.w[i] - f * w).abs() < 1e-12,
-            "particle at ({}, {}): u {} w {} against {} x ({u}, {w})",
+            (a.u[i] - f * u).abs() < 1e-12 && (a.w[i] - (f * w - slope * psi)).abs() < 1e-9,
+            "particle at ({}, {}): u {} w {} against {f} x ({u}, {w}) and psi {psi}",
             a.x[i],
             a.z[i],
             a.u[i],
             a.w[i],
-            f
         );
         if a.x[i] > length - dp {
             top_end = top_end.max(a.z[i]);
         }
     }
     assert!(n_zone > 500, "{n_zone} particles in the zone");
+    // the SPH density rate: median |drho/dt| at mid-depth in the zone against the interior's
+    let mut fresh = kv("damping");
+    fresh.world.eval();
+    let f = &fresh.world.fluid;
+    let median = |lo: f64, hi: f64| {
+        let mut v: Vec<f64> = (0..f.len())
+            .filter(|&i| f.x[i] > lo && f.x[i] < hi && f.z[i] > 0.05 && f.z[i] < 0.2)
+            .map(|i| f.drho[i].abs())
+            .collect();
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let (zone, inner) = (median(11.3, 13.7), median(5.0, 9.0));
+    // measured 0.27 against 0.94 kg/m^3/s
+    eprintln!("median |drho/dt|: zone {zone}, interior {inner} kg/m^3/s");
+    assert!(
+        zone < inner,
+        "zone {zone} against the interior's {inner} kg/m^3/s"
+    );
     // the last column's top particle stands half a spacing under the still level (+- the
     // weight's residual 0.5 (1 + cos(pi (1 - dp/2/3))) H < 1e-4 m)
     assert!(
@@ -352,8 +397,9 @@ fn issue_6_cnoidal_train_coarse() {
     // [0.6, 1.2]: the 5 % of the issue is for the verification runs (not met yet, see the
     // issue-6 note). Session 23, the renormalised default: untapered and without the
     // relaxation zone -0.01 %, [0.864, 1.031]; with the taper of the initial train over the
-    // damping zone -0.23 %, [0.916, 1.042]; with the taper and the relaxation zone (both now
-    // the defaults) -0.06 %, [0.904, 1.031].
+    // damping zone -0.23 %, [0.916, 1.042]; with the taper and the relaxation zone -0.06 %,
+    // [0.904, 1.031]; with the taper applied to the stream function (divergence-free) and
+    // the zone, both now the defaults, -0.08 %, [0.898, 1.032].
     let s = train(&[
         ("alpha", "0.4"),
         ("dp_m", "0.0375"),

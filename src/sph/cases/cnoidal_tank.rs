@@ -27,9 +27,11 @@
 //!   per depth (12 % at 8 per depth, test `issue_6_relaxation_zone_makes_the_crests_the_piston_
 //!   makes_too_low`); with the zone the crests it makes are as high as those that stood in the
 //!   tank. `relaxation_wavelengths = 0` leaves the piston alone.
-//!   With `initial_taper = damping` (the default) the train's elevation, velocity and dynamic
-//!   pressure are weighted by a half cosine from 1 at the start of the absorbing zone to 0 at
-//!   the end wall, so the zone starts still and level; with `none` the train runs to the wall.
+//!   With `initial_taper = damping` (the default) the train's elevation, dynamic pressure and
+//!   fixed-frame stream function psi (so the velocity: `f u`, `f w - f' psi`, free of
+//!   divergence) are weighted by a half cosine f from 1 at the start of the absorbing zone to 0
+//!   at the end wall, so the zone starts still and level; with `none` the train runs to the
+//!   wall.
 //!   Untapered, the zone stops the train it holds at t = 0 and sends a disturbance back up the
 //!   tank at about the crests' speed: at 40 particles per depth it is the largest change of
 //!   the interior crests (each dips once by up to 10 %, session 23).
@@ -695,6 +697,33 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
             0.5 * (1.0 + (std::f64::consts::PI * s).cos())
         }
     };
+    // d weight / dx, 1/m
+    let weight_slope = |x: f64| {
+        if !taper || x <= x_damp || x >= length {
+            0.0
+        } else {
+            let lz = length - x_damp;
+            -0.5 * std::f64::consts::PI / lz * (std::f64::consts::PI * (x - x_damp) / lz).sin()
+        }
+    };
+    // the fixed-frame stream function at t = 0, psi = int_bed^z u dz' (m^2/s), by 8-point
+    // Gauss-Legendre quadrature in z (wave coordinates: bed at -depth)
+    let psi = |x: f64, zw: f64| {
+        const GL: [(f64, f64); 4] = [
+            (0.183_434_642_495_649_8, 0.362_683_783_378_362),
+            (0.525_532_409_916_329, 0.313_706_645_877_887_3),
+            (0.796_666_477_413_626_7, 0.222_381_034_453_374_5),
+            (0.960_289_856_497_536_3, 0.101_228_536_290_376_3),
+        ];
+        let (a, b) = (-depth, zw);
+        let (m, r) = (0.5 * (a + b), 0.5 * (b - a));
+        GL.iter()
+            .map(|&(xi, wi)| {
+                wi * (wave.velocity(x, m - r * xi, 0.0).0 + wave.velocity(x, m + r * xi, 0.0).0)
+            })
+            .sum::<f64>()
+            * r
+    };
     let interior = [wl.max(n_relax * wl), x_damp - 0.5 * wl];
     if interior[1] - interior[0] < 2.0 * wl {
         return Err(SphError::invalid(
@@ -754,7 +783,17 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
         Generation::Initial => {
             let (u, w) = wave.velocity(x, z - depth, 0.0);
             let f = weight(x);
-            (f * u, f * w, eos.density(pressure(x, z).max(0.0)))
+            let slope = weight_slope(x);
+            // the taper is applied to the fixed-frame stream function, f psi, so the flow
+            // keeps no divergence: u f, w f - f' psi (tapering u and w alone leaves a
+            // divergence f' u, which the weakly compressible fluid takes as a compression:
+            // at 20 per depth a density rate 85 times the lattice's own in the zone)
+            let w_extra = if slope != 0.0 {
+                -slope * psi(x, z - depth)
+            } else {
+                0.0
+            };
+            (f * u, f * w + w_extra, eos.density(pressure(x, z).max(0.0)))
         }
         Generation::Piston => (0.0, 0.0, hydrostatic_density(&eos, g, depth, z)),
     });
