@@ -484,8 +484,9 @@ fn issue_6_cnoidal_train_alpha_0_2() {
 /// samples [0.873, 1.041] (short); 40 per depth (dp 0.0075 m, 74,680 particles, 5,546 s CPU),
 /// -0.01 %, [0.895, 1.027], per-period means [0.951, 1.0]: the crests hardly decay there but
 /// each dips once as a disturbance from the far end passes it (docs/verification.md).
-/// Session 23, with the initial train tapered over the damping zone and the relaxation zone
-/// at the paddle (both now the defaults), 20 per depth as this test: +0.22 %, samples
+/// Session 23, with the initial train's velocity tapered over the damping zone (the first
+/// version of the taper; the default now tapers its stream function) and the relaxation zone
+/// at the paddle, 20 per depth as this test: +0.22 %, samples
 /// [0.852, 1.033], per-period means [0.950, 1.0], 8 crests used (the crests the paddle makes
 /// now start as high as the initial ones, 0.075 m, and decay as they do: short on the
 /// resolution, 931 s CPU).
