@@ -4,6 +4,7 @@
 //! 0.4) are `#[ignore]` (`cargo test --release --test integration sph_waves -- --ignored`).
 
 use surfbreak::sph::cases::cnoidal_tank::{CnoidalProbe, reference_wave};
+use surfbreak::sph::cases::crest::volume_profile;
 use surfbreak::sph::{Case, RunOptions, build_case, run};
 use surfbreak::waves::{SolitaryOrder, SolitaryWave, WaveKinematics};
 
@@ -83,7 +84,7 @@ fn issue_6_cnoidal_tank_rejects_bad_keys() {
 
 #[test]
 fn issue_6_cnoidal_tank_tapers_the_initial_train_to_still_water_over_the_damping_zone() {
-    // The default `initial_taper = damping`: outside the damping zone (x <= 11 m in the
+    // With `far_end = damping`, the default `initial_taper = damping`: outside the damping zone (x <= 11 m in the
     // default 14 m tank with 1.5 wavelengths of damping) every particle moves with the stream
     // function's velocity at its place, as without the taper; inside it with the velocity of
     // the stream function psi times the half cosine weight f = 0.5 (1 + cos(pi s)),
@@ -101,16 +102,37 @@ fn issue_6_cnoidal_tank_tapers_the_initial_train_to_still_water_over_the_damping
         case(&[
             ("alpha", "0.4"),
             ("dp_m", "0.03"),
+            ("far_end", "damping"),
             ("initial_taper", taper),
             ("threads", "1"),
         ])
     };
     let (on, off) = (kv("damping"), kv("none"));
-    let default = case(&[("alpha", "0.4"), ("dp_m", "0.03"), ("threads", "1")]);
+    let default = case(&[
+        ("alpha", "0.4"),
+        ("dp_m", "0.03"),
+        ("far_end", "damping"),
+        ("threads", "1"),
+    ]);
     assert_eq!(
         default.world.fluid.x, on.world.fluid.x,
-        "damping is the default"
+        "damping is the default with a damping far end"
     );
+    // the default far end (`train`) keeps the train up to the wall: untapered
+    let window = case(&[("alpha", "0.4"), ("dp_m", "0.03"), ("threads", "1")]);
+    assert_eq!(window.world.fluid.x, off.world.fluid.x);
+    assert_eq!(window.world.fluid.u, off.world.fluid.u);
+    for (kv, key) in [
+        (
+            [("far_end", "train"), ("initial_taper", "damping")],
+            "initial_taper",
+        ),
+        ([("far_end", "train"), ("generation", "piston")], "far_end"),
+        ([("far_end", "sponge"), ("alpha", "0.4")], "far_end"),
+    ] {
+        let e = build_case("cnoidal-tank", &sets(&kv)).unwrap_err();
+        assert!(e.to_string().contains(key), "{e}");
+    }
     let (a, b) = (&on.world.fluid, &off.world.fluid);
     let wave = reference_wave(0.3, 0.4, 2.0).unwrap();
     let (x_damp, length) = (11.0, 14.0);
@@ -176,6 +198,31 @@ fn issue_6_cnoidal_tank_tapers_the_initial_train_to_still_water_over_the_damping
         }
     }
     assert!(n_zone > 500, "{n_zone} particles in the zone");
+    // `initial_taper = steady`: the amplitude a linear wave keeps in the zone, exp(-I s^3)
+    // rescaled to 0 at the wall, I = r0 l_z / (6 c_g) with r0 = 5 omega, l_z = 3 m and the
+    // linear group velocity at k h = 0.6 pi (I = 9.9: the weight is 0.29 halfway, against the
+    // cosine's 0.5)
+    let steady = kv("steady");
+    let st = &steady.world.fluid;
+    let kh = 2.0 * std::f64::consts::PI / 2.0 * 0.3;
+    let c_g = 0.5 * wave.celerity_m_s * (1.0 + 2.0 * kh / (2.0 * kh).sinh());
+    let big_i = 5.0 * 2.0 * std::f64::consts::PI / wave.period_s * 3.0 / (6.0 * c_g);
+    assert!((big_i - 9.9).abs() < 0.05, "I = {big_i}");
+    let mut n_steady = 0;
+    for i in 0..st.len() {
+        let s = ((st.x[i] - x_damp) / (length - x_damp)).clamp(0.0, 1.0);
+        let f = ((-big_i * s.powi(3)).exp() - (-big_i).exp()) / (1.0 - (-big_i).exp());
+        let u = wave.velocity(st.x[i], st.z[i] - 0.3, 0.0).0;
+        assert!(
+            (st.u[i] - f * u).abs() < 1e-12,
+            "steady taper at ({}, {}): u {} against {f} x {u}",
+            st.x[i],
+            st.z[i],
+            st.u[i]
+        );
+        n_steady += usize::from(s > 0.4 && s < 0.6);
+    }
+    assert!(n_steady > 100);
     // the SPH density rate: median |drho/dt| at mid-depth in the zone against the interior's
     let mut fresh = kv("damping");
     fresh.world.eval();
@@ -241,7 +288,12 @@ fn issue_6_relaxation_zone_relaxes_velocities_to_the_stream_function() {
     // every particle in the zone v = v_target (1 - exp(-r s^2 dt)) with v_target the stream
     // function's velocity at the particle at the step's end (at the surface above it), leaves
     // the rest at rest, and books the kinetic energy given as work done on the fluid.
-    let mut c = case(&[("alpha", "0.4"), ("dp_m", "0.03"), ("threads", "1")]);
+    let mut c = case(&[
+        ("alpha", "0.4"),
+        ("dp_m", "0.03"),
+        ("far_end", "damping"),
+        ("threads", "1"),
+    ]);
     let w = &mut c.world;
     assert_eq!(w.relaxation.len(), 1);
     let wave = reference_wave(0.3, 0.4, 2.0).unwrap();
@@ -331,6 +383,81 @@ fn initial_and_made_heights(kv: &[(&str, &str)]) -> (f64, f64) {
     (mean(&a), mean(&b))
 }
 
+/// Surfaces (`crest::volume_profile`, m) over x in [x0, x1] of the tank of `kv` at `times_s`.
+fn surfaces_at(kv: &[(&str, &str)], x0: f64, x1: f64, times_s: &[f64]) -> Vec<Vec<f64>> {
+    let mut c = case(kv);
+    let dp = c.world.params.dp_m;
+    times_s
+        .iter()
+        .map(|&t| {
+            while c.world.t_s < t {
+                c.world.step().expect("steps");
+            }
+            volume_profile(&c.world, x0, x1, dp, 0.0, None)
+                .iter()
+                .map(|p| p.1)
+                .collect()
+        })
+        .collect()
+}
+
+/// RMS difference (m) between two sets of surfaces.
+fn rms_difference(a: &[Vec<f64>], b: &[Vec<f64>]) -> f64 {
+    let (mut ss, mut n) = (0.0, 0usize);
+    for (p, q) in a.iter().zip(b) {
+        assert_eq!(p.len(), q.len());
+        ss += p.iter().zip(q).map(|(u, v)| (u - v).powi(2)).sum::<f64>();
+        n += p.len();
+    }
+    (ss / n as f64).sqrt()
+}
+
+#[test]
+fn issue_6_far_end_train_sends_nothing_back_up_the_tank() {
+    // Absorbing the train at the far end is not neutral: the damping zone, however long or
+    // gentle, sends a disturbance back up the tank at about the group velocity (session 24:
+    // at 20 per depth, RMS 1 mm over x 6-10.5 m by 3.3 s, the same for a zone 3 wavelengths
+    // long at half the rate, and for the steady-decay taper; untapered 1.4 mm, a long wave).
+    // `far_end = train` (the default) closes the tank with a wall that moves with the
+    // train's depth-averaged flow behind a zone that relaxes to the train: the tank is then
+    // a window on an endless train and its far end sends little back (at 20 per depth 0.18
+    // mm). H/h = 0.4 at 8 per depth in a 10 m tank with one wavelength at the far end (zone
+    // from 8 m): the surface over x 4-8.5 m at 1.5, 2, ... 3.5 s against that of a 16 m tank
+    // (the same lattice up to 10 m; what its far end sends reaches x 8.5 m after 5 s). At
+    // this resolution the SPH wave itself decays by 10-30 % (`issue_6_cnoidal_train_coarse`),
+    // which the far zone corrects and so partly reflects: measured 0.71 mm with `train`, 2.34
+    // mm with `damping` (session 24); the bounds, half the damping's and 1.2 % of H, leave
+    // twice that.
+    let times = [1.5, 2.0, 2.5, 3.0, 3.5];
+    let kv = |end: &'static str, len: &'static str| {
+        [
+            ("alpha", "0.4"),
+            ("dp_m", "0.0375"),
+            ("damping_wavelengths", "1"),
+            ("far_end", end),
+            ("tank_length_m", len),
+            ("threads", "1"),
+        ]
+    };
+    let reference = surfaces_at(&kv("train", "16"), 4.0, 8.5, &times);
+    let train = rms_difference(
+        &surfaces_at(&kv("train", "10"), 4.0, 8.5, &times),
+        &reference,
+    );
+    let damping = rms_difference(
+        &surfaces_at(&kv("damping", "10"), 4.0, 8.5, &times),
+        &reference,
+    );
+    eprintln!(
+        "far end: RMS surface difference from a 16 m tank {train:.5} m with far_end = train, {damping:.5} m with damping (H 0.12 m)"
+    );
+    assert!(
+        train < 0.5 * damping,
+        "train {train} m, damping {damping} m"
+    );
+    assert!(train < 0.012 * 0.12, "train {train} m");
+}
+
 #[test]
 fn issue_6_relaxation_zone_makes_the_crests_the_piston_makes_too_low() {
     // Goring's piston moves the whole depth at the train's depth-averaged speed; at the
@@ -350,6 +477,7 @@ fn issue_6_relaxation_zone_makes_the_crests_the_piston_makes_too_low() {
             ("tank_length_m", "10"),
             ("damping_wavelengths", "1"),
             ("periods", "3"),
+            ("far_end", "damping"),
             ("relaxation_wavelengths", n),
             ("threads", "1"),
         ]
@@ -385,8 +513,8 @@ fn train(kv: &[(&str, &str)]) -> serde_json::Map<String, serde_json::Value> {
 
 #[test]
 fn issue_6_cnoidal_train_coarse() {
-    // H/h = 0.4 at 8 particles per depth (H = 3.2 dp) in a 10 m tank with one wavelength of
-    // damping (interior [2, 7] m), 1.5 periods after the first: every crest is followed, the
+    // H/h = 0.4 at 8 particles per depth (H = 3.2 dp) in a 10 m tank with one wavelength at
+    // the far end (interior [2, 7] m), 1.5 periods after the first: every crest is followed, the
     // two initial crests that cross the interior for a period are used, and the train travels
     // at the stream-function celerity within a coarse band. Band: the solver's waves are off
     // by 3-5 % at 15 particles per depth (the coordinator's seiche: period -3 % at 25 layers);
@@ -399,7 +527,9 @@ fn issue_6_cnoidal_train_coarse() {
     // relaxation zone -0.01 %, [0.864, 1.031]; with the taper of the initial train over the
     // damping zone -0.23 %, [0.916, 1.042]; with the taper and the relaxation zone -0.06 %,
     // [0.904, 1.031]; with the taper applied to the stream function (divergence-free) and
-    // the zone, both now the defaults, -0.08 %, [0.898, 1.032].
+    // the zone, -0.08 %, [0.898, 1.032]; session 24, with the default far end `train` (the
+    // wall moves with the train behind a zone that relaxes to it; no taper): -0.17 %, [0.932,
+    // 1.029].
     let s = train(&[
         ("alpha", "0.4"),
         ("dp_m", "0.0375"),

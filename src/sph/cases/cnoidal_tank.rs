@@ -27,14 +27,9 @@
 //!   per depth (12 % at 8 per depth, test `issue_6_relaxation_zone_makes_the_crests_the_piston_
 //!   makes_too_low`); with the zone the crests it makes are as high as those that stood in the
 //!   tank. `relaxation_wavelengths = 0` leaves the piston alone.
-//!   With `initial_taper = damping` (the default) the train's elevation, dynamic pressure and
-//!   fixed-frame stream function psi (so the velocity: `f u`, `f w - f' psi`, free of
-//!   divergence) are weighted by a half cosine f from 1 at the start of the absorbing zone to 0
-//!   at the end wall, so the zone starts still and level; with `none` the train runs to the
-//!   wall.
-//!   Untapered, the zone stops the train it holds at t = 0 and sends a disturbance back up the
-//!   tank at about the crests' speed: at 40 particles per depth it is the largest change of
-//!   the interior crests (each dips once by up to 10 %, session 23).
+//!   The far end (`far_end`, next section) is, by default for this generation, a wall that
+//!   moves with the train behind a zone that relaxes to it, so the tank is a window on an
+//!   endless train.
 //! * `piston`: still water and the piston with a cosine ramp over `ramp_periods` periods
 //!   (default 2), without a relaxation zone unless `relaxation_wavelengths` asks for one (its
 //!   target then ramps with the piston). The crests made during the ramp and the front of the train are not
@@ -45,13 +40,41 @@
 //! first period, in the 14 m tank and in the least simulated time (6 periods instead of ~10);
 //! `piston` is there to verify the wavemaker the `profile` case uses.
 //!
+//! # The far end (`far_end = train | damping`)
+//!
+//! * `train` (the default for `initial`): the far wall is a second Goring piston for the same
+//!   train at x = `tank_length_m` (it moves with the train's depth-averaged velocity there, so
+//!   the train's mass flux leaves through it), behind a relaxation zone over the last
+//!   `damping_wavelengths` (default 1.5) wavelengths that relaxes the velocity to the stream
+//!   function's (rate `damping_rate` omega at the wall, default 5, falling as the square of the
+//!   distance to 0 at the zone's start). The train runs to the wall untapered. What the zone
+//!   corrects is only the SPH wave's departure from the theory, so the end sends back almost
+//!   nothing: at 20 particles per depth the RMS change of the surface over x 6-10.5 m in the
+//!   first 3.3 s against a 20 m tank is 0.18 mm (session 24), against 0.98 mm with `damping`.
+//! * `damping` (the only choice for `piston`): the study's absorber, a
+//!   [`crate::sph::DampingZone`] (rate `damping_rate` omega at the fixed far wall) over the last
+//!   `damping_wavelengths` wavelengths. Absorbing the train is not neutral: the zone
+//!   sends a disturbance back up the tank at about the group velocity, 2-3 mm at 20 per depth
+//!   (RMS 0.98 mm, the figure above), which at 40 per depth makes each interior crest dip by
+//!   5-7 % (session 23). Neither a gentler nor a longer zone removes it (half the rate: 1.09 mm;
+//!   half the rate over 3 wavelengths: 1.06 mm), although a linear long-wave model of the zone
+//!   gives reflections of 1.2 % at the default and 0.15 % at half the rate: it is the mean flow
+//!   and level that absorbing a wave brings about (the radiation stress given up in the zone),
+//!   not a reflection. With `initial_taper = damping` (the default) the initial train's
+//!   elevation, dynamic pressure and fixed-frame stream function psi (so the velocity: `f u`,
+//!   `f w - f' psi`, free of divergence) are weighted by a half cosine f from 1 at the start of
+//!   the zone to 0 at the end wall; with `steady` by the amplitude a linear wave keeps in the
+//!   zone, exp(-int r / (2 c_g) dx) rescaled to 0 at the wall (0.93 mm); with `none` the train
+//!   runs to the wall and the zone, stopping the train it holds at t = 0, sends a long wave up
+//!   the tank (1.41 mm; at 40 per depth each crest dips by up to 10 %, session 23).
+//!
 //! # Which crests are used (BRIEF section 6: only interior crests are permanent)
 //!
-//! An absorbing zone ([`crate::sph::DampingZone`], rate 5 omega) covers the last
-//! `damping_wavelengths` (default 1.5) wavelengths. The interior region is
+//! The far end's zone covers the last `damping_wavelengths` (default 1.5) wavelengths, from
+//! `x_damp`. The interior region is
 //! `[x_lo, x_hi] = [max(L, relaxation zone), x_damp - L/2]`: a wavelength away from the paddle
 //! (its evanescent near field, and the vertical structure of the flow that a piston does not
-//! reproduce), past the relaxation zone, and half a wavelength before the damping zone (whose partial reflection starts there). Every
+//! reproduce), past the relaxation zone, and half a wavelength before the far end's zone. Every
 //! crest is tracked (crests are the highest point of each run of surface columns that rises above half
 //! the theoretical crest elevation and ends under the still-water level, refined by a parabola over the top 10 % of the wave
 //! height); a crest's samples are used when it is in the interior region within the analysis
@@ -72,7 +95,7 @@
 //! used samples over that of its first period: the decay without the sample jitter),
 //! `crest_height_ratio_min/max` (every used sample's height over its crest's height at its start,
 //! the mean of its first three used samples), `relaxation_zone_m` (`[paddle end, zone end]` or
-//! null), `crest_height_theory_m`, `crest_height_mean_m`
+//! null), `far_end` (`train` or `damping`), `crest_height_theory_m`, `crest_height_mean_m`
 //! (mean over used samples), `crests_tracked`, `crests_used`, `generation`, `period_s`,
 //! `wavelength_m`, `paddle_stroke_m`.
 
@@ -100,10 +123,12 @@ pub(super) const SPEC: CaseSpec = CaseSpec {
         "generation",
         "periods",
         "damping_wavelengths",
+        "damping_rate",
         "ramp_periods",
         "lattice",
         "initial_taper",
         "relaxation_wavelengths",
+        "far_end",
     ],
     defaults,
     build,
@@ -117,6 +142,19 @@ fn defaults(p: &mut SphParams) {
     p.t_end_s = 0.0;
     // h = 2 dp and a free-slip bed (see `super::wave_defaults`)
     super::wave_defaults(p);
+}
+
+/// How the initial train is brought to still water over the damping zone
+/// (`initial_taper`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Taper {
+    /// A half cosine from the zone's start to the end wall (`damping`).
+    Cosine,
+    /// The steady amplitude of a linear wave in the zone, exp(-int r / (2 c_g) dx)
+    /// (`steady`).
+    Steady,
+    /// No taper (`none`).
+    None,
 }
 
 /// How the train is made.
@@ -494,11 +532,24 @@ impl CaseProbe for CnoidalProbe {
         let s = self.summary(rows);
         let mut m = serde_json::Map::new();
         // the generating relaxation zone's extent along x (full rate at the first value), m
+        // (its full rate at the paddle, x_end < x_start), and the far end's
+        let paddle_zone = w
+            .relaxation
+            .iter()
+            .find(|z| z.profile.x_end_m < z.profile.x_start_m);
         m.insert(
             "relaxation_zone_m".into(),
-            w.relaxation.first().map_or(serde_json::Value::Null, |z| {
+            paddle_zone.map_or(serde_json::Value::Null, |z| {
                 serde_json::json!([z.profile.x_end_m, z.profile.x_start_m])
             }),
+        );
+        let far_train = w
+            .relaxation
+            .iter()
+            .any(|z| z.profile.x_end_m > z.profile.x_start_m);
+        m.insert(
+            "far_end".into(),
+            if far_train { "train" } else { "damping" }.into(),
         );
         m.insert(
             "generation".into(),
@@ -648,6 +699,8 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
     let length = k.positive("tank_length_m", 14.0)?;
     let periods = k.positive("periods", 5.0)?;
     let n_damp = k.positive("damping_wavelengths", 1.5)?;
+    // the damping zone's rate at the end wall in wave frequencies, r0 / omega
+    let damp_omegas = k.positive("damping_rate", 5.0)?;
     let ramp_periods = k.positive("ramp_periods", 2.0)?;
     let generation = match k.raw("generation").map(str::trim) {
         None | Some("initial") => Generation::Initial,
@@ -674,36 +727,74 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
             format!("expected 0 (no relaxation zone) to 3 wavelengths, got {n_relax}"),
         ));
     }
+    // the far end: an absorbing zone and a fixed wall (`damping`), or a wall that moves with
+    // the train's depth-averaged flow behind a zone that relaxes to the train (`train`)
+    let train_end = match k.raw("far_end").map(str::trim) {
+        None => generation == Generation::Initial,
+        Some("damping") => false,
+        Some("train") if generation == Generation::Initial => true,
+        Some(v) => {
+            return Err(SphError::invalid(
+                "far_end",
+                format!(
+                    "expected damping, or train (with generation = initial, whose train fills the tank), got {v:?}"
+                ),
+            ));
+        }
+    };
     let taper = match k.raw("initial_taper").map(str::trim) {
-        None | Some("damping") => true,
-        Some("none") => false,
+        None if train_end => Taper::None,
+        Some(v) if train_end && v != "none" => {
+            return Err(SphError::invalid(
+                "initial_taper",
+                format!(
+                    "far_end = train keeps the train up to the far wall: expected none, got {v:?}"
+                ),
+            ));
+        }
+        None | Some("damping") => Taper::Cosine,
+        Some("steady") => Taper::Steady,
+        Some("none") => Taper::None,
         Some(v) => {
             return Err(SphError::invalid(
                 "initial_taper",
-                format!("expected damping or none, got {v:?}"),
+                format!("expected damping, steady or none, got {v:?}"),
             ));
         }
     };
     let wave = reference_wave(depth, alpha, wl)?;
     let (c, t_p) = (wave.celerity_m_s, wave.period_s);
     let x_damp = length - n_damp * wl;
-    // the initial train's weight: 1 up to the damping zone, a half cosine to 0 at the end wall
-    // (`initial_taper = damping`), or 1 everywhere (`none`)
+    let damp_rate = damp_omegas * 2.0 * std::f64::consts::PI / t_p;
+    // `steady`: the amplitude a linear wave keeps in the zone, exp(-int r / (2 c_g) dx) with
+    // r = r0 s^2: I(s) = r0 l_z s^3 / (6 c_g), rescaled to reach 0 at the end wall
+    let lz = length - x_damp;
+    let kh = 2.0 * std::f64::consts::PI / wl * depth;
+    let c_g = 0.5 * c * (1.0 + 2.0 * kh / (2.0 * kh).sinh());
+    let i_end = damp_rate * lz / (6.0 * c_g);
+    let e_end = (-i_end).exp();
+    // the initial train's weight: 1 up to the damping zone, then to 0 at the end wall by a
+    // half cosine (`initial_taper = damping`) or the steady decay (`steady`), or 1 everywhere
+    // (`none`)
     let weight = |x: f64| {
-        if !taper || x <= x_damp {
-            1.0
-        } else {
-            let s = ((x - x_damp) / (length - x_damp)).min(1.0);
-            0.5 * (1.0 + (std::f64::consts::PI * s).cos())
+        if taper == Taper::None || x <= x_damp {
+            return 1.0;
+        }
+        let s = ((x - x_damp) / lz).min(1.0);
+        match taper {
+            Taper::Steady => (((-i_end * s * s * s).exp()) - e_end) / (1.0 - e_end),
+            _ => 0.5 * (1.0 + (std::f64::consts::PI * s).cos()),
         }
     };
     // d weight / dx, 1/m
     let weight_slope = |x: f64| {
-        if !taper || x <= x_damp || x >= length {
-            0.0
-        } else {
-            let lz = length - x_damp;
-            -0.5 * std::f64::consts::PI / lz * (std::f64::consts::PI * (x - x_damp) / lz).sin()
+        if taper == Taper::None || x <= x_damp || x >= length {
+            return 0.0;
+        }
+        let s = (x - x_damp) / lz;
+        match taper {
+            Taper::Steady => -3.0 * i_end * s * s / lz * (-i_end * s * s * s).exp() / (1.0 - e_end),
+            _ => -0.5 * std::f64::consts::PI / lz * (std::f64::consts::PI * s).sin(),
         }
     };
     // the fixed-frame stream function at t = 0, psi = int_bed^z u dz' (m^2/s), by 8-point
@@ -816,9 +907,34 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
         },
     )?;
     piston.check_fits(-wl, interior[0] - 0.25 * wl)?;
+    // `far_end = train`: the far wall moves as Goring's piston for the train at x = length
+    let mut far_piston = if train_end {
+        let far = Piston::new(
+            &wave,
+            &PistonDrive {
+                x_wave_m: length,
+                ..drive
+            },
+            PistonWall {
+                x_face_m: length,
+                bed_m: 0.0,
+                top_m: top,
+                still_level_m: surface(length),
+            },
+        )?;
+        far.check_fits(interior[1] + 0.25 * wl, length + wl)?;
+        Some(far)
+    } else {
+        None
+    };
     let nl = wall_layers(&params);
     let ext = nl as f64 * dp;
     let (px0, px1) = piston.particle_range_x_m(&params);
+    // the largest x of the far wall's particles and of its face, m
+    let (far_x_max, far_face_max) = match &far_piston {
+        Some(f) => (f.face_range_m().1 + ext, f.face_range_m().1),
+        None => (length + ext, length),
+    };
     let mut bound = ParticleSet::default();
     // wall densities: for the initial train, the stream function's own pressure at the wall
     // particle (continued analytically below the bed; rho0 above the surface); hydrostatic
@@ -833,47 +949,55 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
     };
     // bed under the paddle's whole travel, and the fixed far wall
     let bed0 = (px0 / dp).floor() * dp - ext;
+    let bed1 = ((far_x_max - length) / dp).ceil() * dp + length;
     add_wall_line(
         &mut bound,
         [bed0, 0.0],
-        [length + ext, 0.0],
+        [bed1, 0.0],
         [0.0, 1.0],
         nl,
         dp,
         0,
         rho_w,
     );
-    add_wall_line(
-        &mut bound,
-        [length, top],
-        [length, 0.0],
-        [-1.0, 0.0],
-        nl,
-        dp,
-        0,
-        rho_w,
-    );
+    if far_piston.is_none() {
+        add_wall_line(
+            &mut bound,
+            [length, top],
+            [length, 0.0],
+            [-1.0, 0.0],
+            nl,
+            dp,
+            0,
+            rho_w,
+        );
+    }
     let mut motions: Vec<Box<dyn BoundaryMotion>> = Vec::new();
     piston.add_to(&mut bound, &params, &eos, &mut motions);
+    if let Some(far) = far_piston.as_mut() {
+        far.add_facing(&mut bound, &params, &eos, &mut motions, -1.0);
+    }
     finish_ids(&fluid, &mut bound);
     let margin = 4.0 * params.h_m();
     let dom = [
         bed0.min(px0) - margin,
-        (length + ext).max(px1) + margin,
+        bed1.max(px1) + margin,
         -ext - margin,
         top + margin + depth,
     ];
     let mut w = SphWorld::new(params, fluid, bound, dom, c0, motions)?;
     w.container = Some(Container {
         x_min: piston.face_range_m().0,
-        x_max: length,
+        x_max: far_face_max,
         z_min: 0.0,
     });
-    w.damping.push(DampingZone {
-        x_start_m: x_damp,
-        x_end_m: length,
-        rate_per_s: 5.0 * 2.0 * std::f64::consts::PI / t_p,
-    });
+    if !train_end {
+        w.damping.push(DampingZone {
+            x_start_m: x_damp,
+            x_end_m: length,
+            rate_per_s: damp_rate,
+        });
+    }
     if n_relax > 0.0 {
         w.relaxation.push(RelaxationZone {
             profile: DampingZone {
@@ -884,6 +1008,18 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
             wave: std::sync::Arc::new(wave.clone()),
             mean_level_m: depth,
             ramp_s,
+        });
+    }
+    if train_end {
+        w.relaxation.push(RelaxationZone {
+            profile: DampingZone {
+                x_start_m: x_damp,
+                x_end_m: length,
+                rate_per_s: damp_rate,
+            },
+            wave: std::sync::Arc::new(wave.clone()),
+            mean_level_m: depth,
+            ramp_s: 0.0,
         });
     }
     // parabola window: the distance from the crest where the theory's surface is 10 % of H

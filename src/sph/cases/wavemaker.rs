@@ -325,6 +325,20 @@ impl Piston {
         eos: &Tait,
         motions: &mut Vec<Box<dyn BoundaryMotion>>,
     ) -> u32 {
+        self.add_facing(bound, params, eos, motions, 1.0)
+    }
+
+    /// [`Piston::add_to`] for a wall whose fluid lies on the side `normal_x` (`1.0`: the fluid
+    /// at larger x, the wavemaker at a tank's start; `-1.0`: at smaller x, a wall that closes a
+    /// tank's far end and moves with the flow there). The layers lie behind the face.
+    pub fn add_facing(
+        &mut self,
+        bound: &mut ParticleSet,
+        params: &SphParams,
+        eos: &Tait,
+        motions: &mut Vec<Box<dyn BoundaryMotion>>,
+        normal_x: f64,
+    ) -> u32 {
         motions.push(Box::new(self.motion.clone()));
         let group = motions.len() as u32;
         let g = -params.gravity_m_s2[1];
@@ -333,7 +347,7 @@ impl Piston {
             bound,
             [self.wall.x_face_m, self.wall.bed_m],
             [self.wall.x_face_m, self.wall.top_m],
-            [1.0, 0.0],
+            [normal_x.signum(), 0.0],
             wall_layers(params),
             params.dp_m,
             group,
