@@ -724,6 +724,70 @@ fn resume_is_bit_for_bit(tag: &str, gradients: &str) {
     }
 }
 
+#[test]
+fn issue_5_resume_keeps_probe_rows_of_any_length() {
+    // a crest probe's rows hold as many crests as each output found (cnoidal-tank: 7 or 8 in
+    // session 24's 40 per depth run, whose checkpoint then read back as truncated); the tank's
+    // default far end also moves a second wall. Resumed half-way, every frame and table is
+    // the uninterrupted run's.
+    let dir = util::temp_dir("sph-resume-crests");
+    let (full, half) = (dir.join("full"), dir.join("half"));
+    let base = [
+        "sph",
+        "--case",
+        "cnoidal-tank",
+        "--set",
+        "alpha=0.4",
+        "--set",
+        "dp_m=0.0375",
+        "--set",
+        "output_every_s=0.1",
+        "--set",
+        "threads=1",
+    ];
+    for (out, t_end) in [(&full, "t_end_s=1.2"), (&half, "t_end_s=0.6")] {
+        let o = util::run(&[&base[..], &["--set", t_end, "--out", out.to_str().unwrap()]].concat());
+        assert!(o.status.success(), "{}", util::stderr(&o));
+    }
+    let ck = half.join("checkpoint.bin");
+    let o = util::run(&[
+        "sph",
+        "--resume",
+        ck.to_str().unwrap(),
+        "--set",
+        "t_end_s=1.2",
+        "--out",
+        half.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", util::stderr(&o));
+    // the crests per output (crests.csv: t_s, crest_id, ...) are not all the same number
+    let crests = std::fs::read_to_string(full.join("crests.csv")).unwrap();
+    let mut per_t = std::collections::BTreeMap::<String, usize>::new();
+    for line in crests.lines().skip(1) {
+        *per_t
+            .entry(line.split(',').next().unwrap().to_string())
+            .or_default() += 1;
+    }
+    let counts: std::collections::BTreeSet<usize> = per_t.values().copied().collect();
+    assert!(counts.len() > 1, "crests per output {counts:?}");
+    let frames: Vec<_> = std::fs::read_dir(full.join("frames"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert!(frames.len() >= 12);
+    for f in &frames {
+        frames_equal(&full.join("frames").join(f), &half.join("frames").join(f));
+    }
+    for t in [
+        "energy.csv",
+        "diagnostics.csv",
+        "crests.csv",
+        "crest_tracks.csv",
+    ] {
+        frames_equal(&full.join(t), &half.join(t));
+    }
+}
+
 fn state_bits(w: &SphWorld) -> Vec<u64> {
     let f = &w.fluid;
     let mut order: Vec<usize> = (0..f.len()).collect();

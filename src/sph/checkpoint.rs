@@ -45,6 +45,10 @@ struct Header {
     n_probe: usize,
     #[serde(default)]
     probe_width: usize,
+    /// The length of every probe row, when they differ (a crest probe's rows hold as many
+    /// crests as each output found); empty when every row is `probe_width` long.
+    #[serde(default)]
+    probe_lens: Vec<usize>,
 }
 
 fn put(buf: &mut Vec<u8>, v: &[f64]) {
@@ -74,6 +78,14 @@ pub fn encode(case: &str, overrides: &[(String, String)], w: &SphWorld, rs: &Run
         n_diag: rs.diag.len(),
         n_probe: rs.probe.len(),
         probe_width: rs.probe.first().map_or(0, |r| r.len()),
+        probe_lens: {
+            let w0 = rs.probe.first().map_or(0, |r| r.len());
+            if rs.probe.iter().all(|r| r.len() == w0) {
+                Vec::new()
+            } else {
+                rs.probe.iter().map(|r| r.len()).collect()
+            }
+        },
     };
     let json = serde_json::to_vec(&hdr).expect("header serialises");
     let mut buf = Vec::new();
@@ -211,16 +223,31 @@ pub fn restore(path: &Path, bytes: &[u8], w: &mut SphWorld) -> Result<RunState, 
     rs.energy = e.chunks_exact(7).map(|c| c.try_into().unwrap()).collect();
     let d = r.f64s(5 * hdr.n_diag).ok_or_else(short)?;
     rs.diag = d.chunks_exact(5).map(|c| c.try_into().unwrap()).collect();
-    let pw = if hdr.n_probe > 0 { hdr.probe_width } else { 0 };
-    if hdr.n_probe > 0 && pw == 0 {
-        return Err(bad("probe rows without a width"));
-    }
-    let p = r.f64s(pw * hdr.n_probe).ok_or_else(short)?;
-    rs.probe = if pw > 0 {
-        p.chunks_exact(pw).map(|c| c.to_vec()).collect()
+    if !hdr.probe_lens.is_empty() {
+        if hdr.probe_lens.len() != hdr.n_probe {
+            return Err(bad(&format!(
+                "{} probe row lengths for {} rows",
+                hdr.probe_lens.len(),
+                hdr.n_probe
+            )));
+        }
+        rs.probe = hdr
+            .probe_lens
+            .iter()
+            .map(|&len| r.f64s(len).ok_or_else(short))
+            .collect::<Result<_, _>>()?;
     } else {
-        Vec::new()
-    };
+        let pw = if hdr.n_probe > 0 { hdr.probe_width } else { 0 };
+        if hdr.n_probe > 0 && pw == 0 {
+            return Err(bad("probe rows without a width"));
+        }
+        let p = r.f64s(pw * hdr.n_probe).ok_or_else(short)?;
+        rs.probe = if pw > 0 {
+            p.chunks_exact(pw).map(|c| c.to_vec()).collect()
+        } else {
+            Vec::new()
+        };
+    }
     w.t_s = f64::from_bits(hdr.t_bits);
     w.dt_s = f64::from_bits(hdr.dt_bits);
     w.step = hdr.step;

@@ -66,7 +66,8 @@ pub struct PistonDrive {
     pub t_shift_s: f64,
     /// Ramp duration T_r, s (0: none); see the module doc.
     pub ramp_s: f64,
-    /// Duration of the motion, s (the paddle holds still after it; take the run's end time).
+    /// Duration of the motion, s (sampled every `dt_s` up to the first sample at or after it;
+    /// the paddle holds still after that; take the run's end time).
     pub duration_s: f64,
     /// Integration (and interpolation) step, s: T/400 keeps the RK4 and Hermite errors below
     /// 1e-6 of the stroke for tank waves.
@@ -114,14 +115,19 @@ impl PistonMotion {
                 ),
             ));
         }
-        let n = (drive.duration_s / drive.dt_s).ceil() as usize;
+        // samples every `dt_s` exactly, to the first at or after `duration_s`: the trajectory
+        // does not depend on how long it is asked for, so a run extended from a checkpoint
+        // (`--resume` with a later `t_end_s`) moves the wall as the longer run does
+        let n = (drive.duration_s / drive.dt_s * (1.0 - 1e-12))
+            .ceil()
+            .max(1.0) as usize;
         if n > 50_000_000 {
             return Err(SphError::invalid(
                 "wavemaker",
                 "too many trajectory samples",
             ));
         }
-        let dt = drive.duration_s / n as f64;
+        let dt = drive.dt_s;
         let f = |t: f64, x: f64| {
             ramp(t, drive.ramp_s)
                 * wave.depth_averaged_velocity(drive.x_wave_m + x, t + drive.t_shift_s)
