@@ -604,6 +604,10 @@ fn verify(alpha: &str, dp: &str) {
     assert!(lo > 0.95 && hi < 1.05, "height ratio [{lo}, {hi}]");
 }
 
+/// Session 23 (velocity taper, damping far end; CLI, 1 thread): +0.30 %, samples [0.905,
+/// 1.027], per-period means [0.960, 1.0], 6 crests used. Session 24, the default far end
+/// `train`: +0.26 %, [0.921, 1.005], [0.967, 1.0], 6 used, 962 s CPU: short on the decay at
+/// this resolution.
 #[test]
 #[ignore]
 fn issue_6_cnoidal_train_alpha_0_2() {
@@ -619,7 +623,9 @@ fn issue_6_cnoidal_train_alpha_0_2() {
 /// at the paddle, 20 per depth as this test: +0.22 %, samples
 /// [0.852, 1.033], per-period means [0.950, 1.0], 8 crests used (the crests the paddle makes
 /// now start as high as the initial ones, 0.075 m, and decay as they do: short on the
-/// resolution, 931 s CPU).
+/// resolution, 931 s CPU). Session 24, the default far end `train` (a wall moving with the
+/// train behind a zone relaxing to it, no taper; CLI, 1 thread): +0.05 %, [0.862, 1.024],
+/// [0.961, 1.0], 8 used, 1,255 s CPU.
 #[test]
 #[ignore]
 fn issue_6_cnoidal_train_alpha_0_4() {

@@ -58,9 +58,9 @@
 //!   (RMS 0.98 mm, the figure above), which at 40 per depth makes each interior crest dip by
 //!   5-7 % (session 23). Neither a gentler nor a longer zone removes it (half the rate: 1.09 mm;
 //!   half the rate over 3 wavelengths: 1.06 mm), although a linear long-wave model of the zone
-//!   gives reflections of 1.2 % at the default and 0.15 % at half the rate: it is the mean flow
-//!   and level that absorbing a wave brings about (the radiation stress given up in the zone),
-//!   not a reflection. With `initial_taper = damping` (the default) the initial train's
+//!   gives reflections of 1.2 % at the default and 0.15 % at half the rate, so it is not the
+//!   zone's linear reflection (a reading, not measured: the mean flow and level that
+//!   absorbing the train's momentum flux sets up in the zone). With `initial_taper = damping` (the default) the initial train's
 //!   elevation, dynamic pressure and fixed-frame stream function psi (so the velocity: `f u`,
 //!   `f w - f' psi`, free of divergence) are weighted by a half cosine f from 1 at the start of
 //!   the zone to 0 at the end wall; with `steady` by the amplitude a linear wave keeps in the
