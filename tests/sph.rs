@@ -666,72 +666,75 @@ fn issue_5_resume_is_bit_for_bit() {
 
 fn resume_is_bit_for_bit(tag: &str, gradients: &str) {
     let a = 0.05715f64;
-    let dp = format!("{}", a / 12.0);
-    let dir = util::temp_dir(&format!("sph-resume-{tag}"));
-    let full = dir.join("full");
-    let half = dir.join("half");
+    let dp = format!("dp_m={}", a / 12.0);
     let base = [
         "sph",
         "--case",
         "dambreak",
         "--set",
-        &format!("dp_m={dp}"),
+        &dp,
         "--set",
         "output_every_s=0.01",
         "--set",
         gradients,
     ];
-    let mut args: Vec<&str> = base.to_vec();
-    let o = util::run(
-        &[
-            &args[..],
-            &["--set", "t_end_s=0.06", "--out", full.to_str().unwrap()],
-        ]
-        .concat(),
+    resumed_run_is_the_uninterrupted_one(
+        &format!("sph-resume-{tag}"),
+        &base,
+        ("t_end_s=0.03", "t_end_s=0.06"),
+        7,
+        &["energy.csv", "front.csv", "diagnostics.csv"],
     );
-    assert!(o.status.success(), "{}", util::stderr(&o));
-    args = base.to_vec();
-    let o = util::run(
-        &[
-            &args[..],
-            &["--set", "t_end_s=0.03", "--out", half.to_str().unwrap()],
-        ]
-        .concat(),
-    );
-    assert!(o.status.success(), "{}", util::stderr(&o));
+}
+
+/// Run `base` to the second end time, and to the first then resumed from its checkpoint to
+/// the second: every frame (at least `min_frames`) and every one of `tables` is identical
+/// (VTK numbers are shortest round-trip decimals). Returns the uninterrupted run's directory.
+fn resumed_run_is_the_uninterrupted_one(
+    tag: &str,
+    base: &[&str],
+    (half_end, full_end): (&str, &str),
+    min_frames: usize,
+    tables: &[&str],
+) -> std::path::PathBuf {
+    let dir = util::temp_dir(tag);
+    let (full, half) = (dir.join("full"), dir.join("half"));
+    for (out, t_end) in [(&full, full_end), (&half, half_end)] {
+        let o = util::run(&[base, &["--set", t_end, "--out", out.to_str().unwrap()]].concat());
+        assert!(o.status.success(), "{}", util::stderr(&o));
+    }
     let ck = half.join("checkpoint.bin");
     let o = util::run(&[
         "sph",
         "--resume",
         ck.to_str().unwrap(),
         "--set",
-        "t_end_s=0.06",
+        full_end,
         "--out",
         half.to_str().unwrap(),
     ]);
     assert!(o.status.success(), "{}", util::stderr(&o));
-    // every frame and every table identical (VTK numbers are shortest round-trip decimals)
     let frames: Vec<_> = std::fs::read_dir(full.join("frames"))
         .unwrap()
         .map(|e| e.unwrap().file_name())
         .collect();
-    assert!(frames.len() >= 7);
+    assert!(frames.len() >= min_frames, "{} frames", frames.len());
     for f in &frames {
         frames_equal(&full.join("frames").join(f), &half.join("frames").join(f));
     }
-    for t in ["energy.csv", "front.csv", "diagnostics.csv"] {
+    for t in tables {
         frames_equal(&full.join(t), &half.join(t));
     }
+    full
 }
 
 #[test]
 fn issue_5_resume_keeps_probe_rows_of_any_length() {
     // a crest probe's rows hold as many crests as each output found (cnoidal-tank: 7 or 8 in
     // session 24's 40 per depth run, whose checkpoint then read back as truncated); the tank's
-    // default far end also moves a second wall. Resumed half-way, every frame and table is
-    // the uninterrupted run's.
-    let dir = util::temp_dir("sph-resume-crests");
-    let (full, half) = (dir.join("full"), dir.join("half"));
+    // default far end also moves a second wall, and the resumed run asks for a later end than
+    // the first half did (the piston's trajectory must not depend on it). Resumed half-way,
+    // every frame and table is the uninterrupted run's.
     let base = [
         "sph",
         "--case",
@@ -745,21 +748,18 @@ fn issue_5_resume_keeps_probe_rows_of_any_length() {
         "--set",
         "threads=1",
     ];
-    for (out, t_end) in [(&full, "t_end_s=1.2"), (&half, "t_end_s=0.6")] {
-        let o = util::run(&[&base[..], &["--set", t_end, "--out", out.to_str().unwrap()]].concat());
-        assert!(o.status.success(), "{}", util::stderr(&o));
-    }
-    let ck = half.join("checkpoint.bin");
-    let o = util::run(&[
-        "sph",
-        "--resume",
-        ck.to_str().unwrap(),
-        "--set",
-        "t_end_s=1.2",
-        "--out",
-        half.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", util::stderr(&o));
+    let full = resumed_run_is_the_uninterrupted_one(
+        "sph-resume-crests",
+        &base,
+        ("t_end_s=0.6", "t_end_s=1.2"),
+        12,
+        &[
+            "energy.csv",
+            "diagnostics.csv",
+            "crests.csv",
+            "crest_tracks.csv",
+        ],
+    );
     // the crests per output (crests.csv: t_s, crest_id, ...) are not all the same number
     let crests = std::fs::read_to_string(full.join("crests.csv")).unwrap();
     let mut per_t = std::collections::BTreeMap::<String, usize>::new();
@@ -770,22 +770,6 @@ fn issue_5_resume_keeps_probe_rows_of_any_length() {
     }
     let counts: std::collections::BTreeSet<usize> = per_t.values().copied().collect();
     assert!(counts.len() > 1, "crests per output {counts:?}");
-    let frames: Vec<_> = std::fs::read_dir(full.join("frames"))
-        .unwrap()
-        .map(|e| e.unwrap().file_name())
-        .collect();
-    assert!(frames.len() >= 12);
-    for f in &frames {
-        frames_equal(&full.join("frames").join(f), &half.join("frames").join(f));
-    }
-    for t in [
-        "energy.csv",
-        "diagnostics.csv",
-        "crests.csv",
-        "crest_tracks.csv",
-    ] {
-        frames_equal(&full.join(t), &half.join(t));
-    }
 }
 
 fn state_bits(w: &SphWorld) -> Vec<u64> {
