@@ -625,7 +625,8 @@ fn issue_6_cnoidal_train_alpha_0_2() {
 /// now start as high as the initial ones, 0.075 m, and decay as they do: short on the
 /// resolution, 931 s CPU). Session 24, the default far end `train` (a wall moving with the
 /// train behind a zone relaxing to it, no taper; CLI, 1 thread): +0.05 %, [0.862, 1.024],
-/// [0.961, 1.0], 8 used, 1,255 s CPU.
+/// [0.961, 1.0], 8 used, 1,255 s CPU; at 40 per depth (dp 0.0075 m) the interior crests stay
+/// in [0.953, 1.009] of their start to 5.95 s of 7.74 (the run did not finish in the session).
 #[test]
 #[ignore]
 fn issue_6_cnoidal_train_alpha_0_4() {
