@@ -17,6 +17,7 @@
 
 use std::sync::Arc;
 
+use super::world::par_fill;
 use super::{DampingZone, SphWorld};
 use crate::waves::WaveKinematics;
 
@@ -72,16 +73,25 @@ impl SphWorld {
             return 0.0;
         }
         let m = self.consts.mass;
-        let f = &mut self.fluid;
         let mut given = 0.0;
+        let mut inside: Vec<(usize, f64)> = Vec::new();
+        let mut target: Vec<(f64, f64)> = Vec::new();
         for zone in &self.relaxation {
-            for i in 0..f.len() {
-                let r = zone.profile.rate_at(f.x[i]);
-                if r <= 0.0 {
-                    continue;
-                }
+            inside.clear();
+            inside.extend((0..self.fluid.len()).filter_map(|i| {
+                let r = zone.profile.rate_at(self.fluid.x[i]);
+                (r > 0.0).then_some((i, r))
+            }));
+            // the targets in parallel (each depends only on its particle), applied in order
+            target.resize(inside.len(), (0.0, 0.0));
+            let (x, z) = (&self.fluid.x, &self.fluid.z);
+            par_fill(self.pool.as_ref(), &mut target, |j| {
+                let i = inside[j].0;
+                zone.target_velocity(x[i], z[i], t_end_s)
+            });
+            let f = &mut self.fluid;
+            for (&(i, r), &(ut, wt)) in inside.iter().zip(&target) {
                 let k = (-r * dt_s).exp();
-                let (ut, wt) = zone.target_velocity(f.x[i], f.z[i], t_end_s);
                 let e0 = f.u[i] * f.u[i] + f.w[i] * f.w[i];
                 f.u[i] = ut + (f.u[i] - ut) * k;
                 f.w[i] = wt + (f.w[i] - wt) * k;

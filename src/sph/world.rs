@@ -97,7 +97,7 @@ pub struct SphWorld {
     brates: Vec<f64>,
     tau: Vec<[f64; 3]>,
     bound_sorted: bool,
-    pool: Option<rayon::ThreadPool>,
+    pub(crate) pool: Option<rayon::ThreadPool>,
 }
 
 const CHUNK: usize = 256;

@@ -613,7 +613,45 @@ impl StreamFunctionWave {
     }
 
     /// Velocities in the wave frame and the height above the bed, all dimensionless (k, g).
+    ///
+    /// The modes' factors come from powers and a rotation instead of a transcendental per
+    /// mode: cos(j kX), sin(j kX) by the angle-addition recurrence, and the ratios
+    /// cosh(j Y)/cosh(j kd), sinh(j Y)/cosh(j kd) as q^j (1 +- a^j) / (1 + r^j) with
+    /// q = e^(Y - kd), a = e^(-2Y), r = e^(-2 kd) (no overflow at large j kd, as in
+    /// [`hyperbolic_ratios`]). Round-off grows as j epsilon: 1e-14 at the series' lengths used
+    /// (test `fast_kinematics_match_the_direct_series`). The relaxation zones evaluate this at
+    /// every particle in them, every step.
     fn frame_velocity(&self, x_m: f64, z_m: f64, t_s: f64) -> (f64, f64, f64) {
+        let k = self.k_per_m;
+        let kx = k * (x_m - self.celerity_m_s * t_s);
+        let y = k * (z_m + self.depth_m);
+        let kd = k * self.depth_m;
+        let yc = y.max(0.0);
+        let q = (yc - kd).exp();
+        let a = (-2.0 * yc).exp();
+        let r = (-2.0 * kd).exp();
+        let (s1, c1) = kx.sin_cos();
+        let vs = (GRAVITY_M_S2 / k).sqrt();
+        let mut u = -self.mean_speed_in_wave_frame_m_s / vs;
+        let mut v = 0.0;
+        let (mut qj, mut aj, mut rj) = (1.0, 1.0, 1.0);
+        let (mut sj, mut cj) = (0.0, 1.0);
+        for (i, bj) in self.b.iter().enumerate() {
+            qj *= q;
+            aj *= a;
+            rj *= r;
+            (sj, cj) = (sj * c1 + cj * s1, cj * c1 - sj * s1);
+            let f = (i + 1) as f64 * bj * qj / (1.0 + rj);
+            u += f * (1.0 + aj) * cj;
+            v += f * (1.0 - aj) * sj;
+        }
+        (u, v, y)
+    }
+
+    /// [`Self::frame_velocity`] summed mode by mode with [`hyperbolic_ratios`] and a sine and
+    /// cosine per mode: the reference the fast sum is tested against.
+    #[cfg(test)]
+    fn frame_velocity_direct(&self, x_m: f64, z_m: f64, t_s: f64) -> (f64, f64, f64) {
         let k = self.k_per_m;
         let kx = k * (x_m - self.celerity_m_s * t_s);
         let y = k * (z_m + self.depth_m);
@@ -643,13 +681,15 @@ impl WaveKinematics for StreamFunctionWave {
         self.celerity_m_s
     }
     fn eta(&self, x_m: f64, t_s: f64) -> f64 {
+        // cos(j kX) by the angle-addition recurrence (see `frame_velocity`)
         let kx = self.k_per_m * (x_m - self.celerity_m_s * t_s);
-        let s: f64 = self
-            .surface_cosines
-            .iter()
-            .enumerate()
-            .map(|(j, e)| e * (j as f64 * kx).cos())
-            .sum();
+        let (s1, c1) = kx.sin_cos();
+        let (mut sj, mut cj) = (0.0, 1.0);
+        let mut s = 0.0;
+        for e in &self.surface_cosines {
+            s += e * cj;
+            (sj, cj) = (sj * c1 + cj * s1, cj * c1 - sj * s1);
+        }
         s / self.k_per_m - self.depth_m
     }
     fn velocity(&self, x_m: f64, z_m: f64, t_s: f64) -> (f64, f64) {
@@ -716,6 +756,58 @@ fn newton(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn fast_kinematics_match_the_direct_series() {
+        // the study's tank wave (H/h 0.4, L 2 m on 0.3 m), a long high one with the most modes
+        // the default picks, and a short deep-water one
+        let cases = [
+            (0.12, 0.3, WaveLength::Wavelength(2.0), None),
+            (0.18, 0.3, WaveLength::Wavelength(6.0), Some(48)),
+            (0.1, 2.0, WaveLength::Period(1.5), None),
+        ];
+        for (h, d, len, modes) in cases {
+            let params = StreamFunctionParams {
+                modes,
+                ..StreamFunctionParams::default()
+            };
+            let w = StreamFunctionWave::solve(h, d, len, MeanCurrent::Eulerian(0.0), &params)
+                .expect("solves");
+            let vs = (GRAVITY_M_S2 / w.k_per_m).sqrt();
+            let mut worst_u: f64 = 0.0;
+            let mut worst_eta: f64 = 0.0;
+            for ix in 0..41 {
+                let x = w.wavelength_m * ix as f64 / 40.0;
+                let eta = w.eta(x, 0.3);
+                let kx = w.k_per_m * (x - w.celerity_m_s * 0.3);
+                let direct: f64 = w
+                    .surface_cosines
+                    .iter()
+                    .enumerate()
+                    .map(|(j, e)| e * (j as f64 * kx).cos())
+                    .sum::<f64>()
+                    / w.k_per_m
+                    - d;
+                worst_eta = worst_eta.max((eta - direct).abs() / h);
+                for iz in 0..=20 {
+                    // bed to the surface, and a little above it
+                    let z = -d + (eta + d) * 1.05 * iz as f64 / 20.0;
+                    let (u, v, _) = w.frame_velocity(x, z, 0.3);
+                    let (ur, vr, _) = w.frame_velocity_direct(x, z, 0.3);
+                    worst_u = worst_u.max((u - ur).abs().max((v - vr).abs()));
+                }
+            }
+            // velocities in units of sqrt(g/k); the wave's own orbital speeds are 0.1-1 of it
+            assert!(
+                worst_u < 1e-12,
+                "H {h} d {d}: velocity differs by {worst_u} sqrt(g/k), vs {vs}"
+            );
+            assert!(
+                worst_eta < 1e-12,
+                "H {h} d {d}: eta differs by {worst_eta} H"
+            );
+        }
+    }
 
     #[test]
     fn jacobian_matches_finite_differences() {
