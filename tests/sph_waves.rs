@@ -508,6 +508,12 @@ fn train(kv: &[(&str, &str)]) -> serde_json::Map<String, serde_json::Value> {
         s.scalars["crest_height_mean_m"],
         p.crest_theory_m
     );
+    eprintln!(
+        "  harmonics over {:?}: amplitude / theory {:?}, relative phase (deg) {:?}",
+        s.scalars["harmonics_window_m"],
+        s.scalars["harmonic_amplitude_ratio"],
+        s.scalars["harmonic_phase_deg"]
+    );
     s.scalars
 }
 
@@ -547,6 +553,18 @@ fn issue_6_cnoidal_train_coarse() {
         scalar(&s, "crest_height_ratio_max"),
     );
     assert!(lo > 0.6 && hi < 1.2, "height ratio [{lo}, {hi}]");
+    // the harmonics over the interior's 2 whole wavelengths, [2, 6] m: the first within the
+    // heights' coarse band, every range ordered
+    assert_eq!(s["harmonics_window_m"], serde_json::json!([2.0, 6.0]));
+    let amp = s["harmonic_amplitude_ratio"].as_array().expect("4 ranges");
+    let phase = s["harmonic_phase_deg"].as_array().expect("3 ranges");
+    assert_eq!((amp.len(), phase.len()), (4, 3));
+    for r in amp.iter().chain(phase) {
+        let (a, b) = (r[0].as_f64().unwrap(), r[1].as_f64().unwrap());
+        assert!(a.is_finite() && a <= b, "{r}");
+    }
+    let a1 = (amp[0][0].as_f64().unwrap(), amp[0][1].as_f64().unwrap());
+    assert!(a1.0 > 0.6 && a1.1 < 1.2, "first harmonic / theory {a1:?}");
 }
 
 #[test]
@@ -588,6 +606,44 @@ fn issue_6_solitary_tank_piston_generation_builds_a_still_tank_and_a_paddle() {
         vol / 0.3
     );
     assert!(build_case("solitary-tank", &sets(&[("generation", "x")])).is_err());
+}
+
+#[test]
+fn issue_6_cnoidal_tank_measures_the_surface_harmonics_of_its_train() {
+    // The initial train is the stream function's: over the interior's 4 wavelengths the
+    // surface's harmonics (the volume profile on dp columns, its Gaussian undone) are the
+    // theory's, bound to the first (relative phases 0), at t = 0. For the
+    // channel the same over its period.
+    for (name, kv) in [
+        ("cnoidal-tank", vec![("alpha", "0.4")]),
+        ("cnoidal-channel", vec![("alpha", "0.4")]),
+    ] {
+        let c = build_case(name, &sets(&kv)).expect("builds");
+        let p: &CnoidalProbe = c.probe.as_any().downcast_ref().expect("cnoidal probe");
+        let win = p.harmonics_window_m().expect("a window");
+        let hm = p.harmonics(&c.world).expect("harmonics");
+        eprintln!(
+            "{name}: window {win:?}, theory {:?}, measured {hm:?}",
+            p.harmonics_theory_m
+        );
+        // row of the probe: the harmonics follow the crests
+        let row = c.observe().expect("a row");
+        assert_eq!(&row[row.len() - 8..], &hm[..]);
+        // the lattice places the surface particles on the theory's surface; what is left is
+        // the columns' sampling of it (measured: amplitudes within 0.09-0.23 %, 0.05 %,
+        // 0.06-0.5 % and 0.2-1.2 % for n = 1..4, phases within 0.05 degrees)
+        for n in 0..4 {
+            let q = hm[2 * n] / p.harmonics_theory_m[n];
+            let tol = if n < 2 { 0.005 } else { 0.02 };
+            assert!((q - 1.0).abs() < tol, "{name}: A{} / theory {q}", n + 1);
+            assert!(
+                hm[2 * n + 1].abs() < 0.1,
+                "{name}: phase {} {}",
+                n + 1,
+                hm[2 * n + 1]
+            );
+        }
+    }
 }
 
 /// The issue's verification: celerity within 2 % of the stream-function celerity and interior

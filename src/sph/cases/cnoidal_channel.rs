@@ -431,6 +431,7 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
         stroke_m: 0.0,
         period_m: Some(length),
         first_crest_x_m: x0,
+        harmonics_theory_m: super::cnoidal_tank::harmonics_theory(&wave),
     };
     Ok((w, Box::new(probe)))
 }

@@ -98,6 +98,22 @@
 //! null), `far_end` (`train` or `damping`), `crest_height_theory_m`, `crest_height_mean_m`
 //! (mean over used samples), `crests_tracked`, `crests_used`, `generation`, `period_s`,
 //! `wavelength_m`, `paddle_stroke_m`.
+//!
+//! `harmonics.csv` (`t_s, a1_m, ..., a4_m, phase2_deg, ..., phase4_deg`): the surface's
+//! first four harmonics over `harmonics_window_m` (the interior cut to whole wavelengths, or
+//! the channel's period) at every output, amplitudes and phases relative to the first
+//! harmonic's ([`super::crest::surface_harmonics`]); JSON `harmonics_theory_m` (the stream
+//! function's), `harmonic_amplitude_ratio` (`[min, max]` of each amplitude over the theory's
+//! over the analysis window) and `harmonic_phase_deg` (`[min, max]` of each relative phase,
+//! n = 2..4). A wave of permanent form keeps its relative phases at 0; a free harmonic
+//! (released where the wave is made, or where the numerical wave is not the theory's) beats
+//! with the bound one and swings the phase, by up to asin(r) for a free part r times the
+//! bound one. Because the initial train is the same in every wavelength, what it releases
+//! is too, and every crest of the interior sees the beat at once: in the study's tank at 30
+//! per depth (H/h 0.4, session 25) the third harmonic's phase swings by +-10 degrees
+//! (a free part ~0.17 of it, ~0.7 mm) with a period of 1.3 s, the beat
+//! `(L/3) / (c - c_3)` = 1.24 s of a free third harmonic (linear speed c_3 = 1.02 m/s against
+//! c = 1.55 m/s), and the crest heights dip by 2-3 % together on that beat.
 
 use super::crest::{crest, volume_profile};
 use super::surface_fill::{Lattice, lattice_columns, push_columns};
@@ -202,6 +218,8 @@ pub struct CnoidalProbe {
     /// Where the first crest stands at t = 0 in a periodic channel, m (its `phase` L): the
     /// unwrapping window travels with it.
     pub first_crest_x_m: f64,
+    /// The stream function's surface harmonics A_1..A_4 (amplitudes of cos(n k X) in eta), m.
+    pub harmonics_theory_m: [f64; 4],
 }
 
 /// One tracked crest: its samples `(t_s, x_m, height_m)`.
@@ -292,6 +310,48 @@ pub struct TrainSummary {
 }
 
 impl CnoidalProbe {
+    /// Where the surface harmonics are measured: the channel's whole period, or the tank's
+    /// interior cut to whole wavelengths (None under one wavelength).
+    pub fn harmonics_window_m(&self) -> Option<[f64; 2]> {
+        if let Some(per) = self.period_m {
+            return Some([self.profile_x0_m, self.profile_x0_m + per]);
+        }
+        let [a, b] = self.interior_m;
+        let n = ((b - a) / self.wavelength_m + 1e-9).floor();
+        (a.is_finite() && n >= 1.0).then_some([a, a + n * self.wavelength_m])
+    }
+
+    /// The surface's harmonics n = 1..=4 over [`Self::harmonics_window_m`] (the volume
+    /// profile on dp columns, its smoothing undone): `[A_1, phi_1 = 0, A_2, phi_2, ...]`,
+    /// amplitudes in m and phases relative to the first harmonic's in degrees
+    /// ([`super::crest::surface_harmonics`]).
+    pub fn harmonics(&self, w: &SphWorld) -> Option<[f64; 8]> {
+        let [a, b] = self.harmonics_window_m()?;
+        let dp = w.params.dp_m;
+        // columns of exactly (b - a) / n, so that they cover whole wavelengths
+        let n = ((b - a) / dp).round().max(1.0);
+        let mut prof = volume_profile(w, a, b, (b - a) / n, 0.0, self.period_m);
+        // (a bin past b from round-off in the bin count)
+        prof.truncate(n as usize);
+        if prof.len() != n as usize {
+            return None;
+        }
+        let h =
+            super::crest::surface_harmonics(&prof, self.depth_m, self.wavelength_m, 1.5 * dp, 4);
+        let mut out = [0.0; 8];
+        for (j, (amp, ph)) in h.into_iter().enumerate() {
+            out[2 * j] = amp;
+            out[2 * j + 1] = ph.to_degrees();
+        }
+        Some(out)
+    }
+
+    /// The harmonics stored after the crests of a probe row, if it has them.
+    fn row_harmonics(r: &[f64]) -> Option<&[f64]> {
+        let n = r.get(1).copied()? as usize;
+        r.get(2 + 2 * n..2 + 2 * n + 8)
+    }
+
     /// Crests of the current surface: `(x_m, height_m)` in x order. In a periodic channel
     /// the profile is continued by half a period at each end, so a crest on the seam is seen
     /// whole; crests are reported at x in `[0, period)`.
@@ -521,6 +581,9 @@ impl CaseProbe for CnoidalProbe {
             r.push(x);
             r.push(h);
         }
+        if let Some(hm) = self.harmonics(w) {
+            r.extend_from_slice(&hm);
+        }
         Some(r)
     }
 
@@ -603,6 +666,45 @@ impl CaseProbe for CnoidalProbe {
             "analysis_window_s".into(),
             serde_json::json!([self.window_s[0], self.window_s[1]]),
         );
+        // the surface harmonics over the analysis window: each amplitude over the theory's,
+        // and each relative phase (a swing is a free harmonic, `crest::surface_harmonics`)
+        let mut amp = [[f64::INFINITY, f64::NEG_INFINITY]; 4];
+        let mut phase = [[f64::INFINITY, f64::NEG_INFINITY]; 3];
+        let mut seen = false;
+        for r in rows {
+            let t = r[0];
+            if t < self.window_s[0] - 1e-9 || t > self.window_s[1] + 1e-9 {
+                continue;
+            }
+            let Some(hm) = Self::row_harmonics(r) else {
+                continue;
+            };
+            seen = true;
+            for n in 0..4 {
+                let q = hm[2 * n] / self.harmonics_theory_m[n];
+                amp[n] = [amp[n][0].min(q), amp[n][1].max(q)];
+                if n > 0 {
+                    let p = hm[2 * n + 1];
+                    phase[n - 1] = [phase[n - 1][0].min(p), phase[n - 1][1].max(p)];
+                }
+            }
+        }
+        m.insert(
+            "harmonics_theory_m".into(),
+            serde_json::json!(self.harmonics_theory_m),
+        );
+        m.insert(
+            "harmonics_window_m".into(),
+            self.harmonics_window_m()
+                .map_or(serde_json::Value::Null, |x| serde_json::json!(x)),
+        );
+        if seen {
+            m.insert("harmonic_amplitude_ratio".into(), serde_json::json!(amp));
+            m.insert("harmonic_phase_deg".into(), serde_json::json!(phase));
+        } else {
+            m.insert("harmonic_amplitude_ratio".into(), serde_json::Value::Null);
+            m.insert("harmonic_phase_deg".into(), serde_json::Value::Null);
+        }
         m
     }
 
@@ -667,12 +769,33 @@ impl CaseProbe for CnoidalProbe {
                 let _ = writeln!(one, "{:e},{:e},{:e}", p.0, p.1, p.2);
             }
         }
+        let mut harm = String::from("t_s,a1_m,a2_m,a3_m,a4_m,phase2_deg,phase3_deg,phase4_deg\n");
+        for r in rows {
+            if let Some(hm) = Self::row_harmonics(r) {
+                let _ = writeln!(
+                    harm,
+                    "{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e}",
+                    r[0], hm[0], hm[2], hm[4], hm[6], hm[3], hm[5], hm[7]
+                );
+            }
+        }
         vec![
             ("crest.csv".into(), one),
             ("crests.csv".into(), all),
             ("crest_tracks.csv".into(), per),
+            ("harmonics.csv".into(), harm),
         ]
     }
+}
+
+/// The surface harmonics A_1..A_4 of a stream-function wave (its surface's cosine
+/// coefficients over k), m.
+pub fn harmonics_theory(wave: &StreamFunctionWave) -> [f64; 4] {
+    let mut a = [0.0; 4];
+    for (n, an) in a.iter_mut().enumerate() {
+        *an = wave.surface_cosines.get(n + 1).copied().unwrap_or(0.0) / wave.k_per_m;
+    }
+    a
 }
 
 /// The stream-function reference wave of the case: H = alpha h, wavelength L, mean depth h,
@@ -1045,6 +1168,7 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
         stroke_m: piston.stroke_m(),
         period_m: None,
         first_crest_x_m: 0.0,
+        harmonics_theory_m: harmonics_theory(&wave),
     };
     Ok((w, Box::new(probe)))
 }
@@ -1092,6 +1216,7 @@ mod tests {
             stroke_m: 0.1,
             period_m: None,
             first_crest_x_m: 0.0,
+            harmonics_theory_m: [0.0; 4],
         };
         let s = probe.summary(&rows);
         // every crest is one track: 7 in the tank at t = 0, plus one per period (7 s / 1.18 s)
@@ -1150,6 +1275,7 @@ mod tests {
             stroke_m: 0.0,
             period_m: Some(l),
             first_crest_x_m: x1,
+            harmonics_theory_m: [0.0; 4],
         };
         let s = probe(1.0).summary(&rows);
         assert_eq!(s.tracks.len(), 1, "{:?}", s.tracks.len());

@@ -157,8 +157,116 @@ pub fn line_fit(pts: &[(f64, f64)]) -> Option<(f64, f64)> {
     Some((my - b * mx, b))
 }
 
+/// Harmonics of a wave train's surface over whole wavelengths: for n = 1..=`n_max`, the
+/// amplitude `A_n` (m) of `cos(n k x)` in `z(x) - mean_level_m` (k = 2 pi / `wavelength_m`,
+/// the discrete Fourier sum over the columns `prof`, which must cover whole wavelengths at a
+/// uniform spacing) and its phase `phi_n` relative to n times the first harmonic's, in
+/// (-pi, pi]: the harmonic is `A_n cos(n k (x - x_c) + phi_n)` with `x_c` the first
+/// harmonic's crest (a harmonic shifted towards +x has a negative phase).
+///
+/// A wave of permanent form, `sum_n A_n cos(n k (x - x_c))`, has every relative phase 0 at
+/// every time: its harmonics are bound to the first. A free harmonic (one that travels at its
+/// own linear speed, released where a wave is made or a numerical wave is not the theory's)
+/// beats with the bound one, so the measured harmonic's amplitude and relative phase swing:
+/// a free part of ratio r to the bound one swings the phase by up to asin(r) either side.
+///
+/// `sigma_m` undoes a Gaussian smoothing of that standard deviation (the
+/// [`volume_profile`]'s 1.5 dp): a Gaussian multiplies `cos(n k x)` by
+/// `exp(-(n k sigma)^2 / 2)`, so the amplitudes are divided by it (0 for none).
+pub fn surface_harmonics(
+    prof: &[(f64, f64)],
+    mean_level_m: f64,
+    wavelength_m: f64,
+    sigma_m: f64,
+    n_max: usize,
+) -> Vec<(f64, f64)> {
+    let k = 2.0 * std::f64::consts::PI / wavelength_m;
+    let np = prof.len().max(1) as f64;
+    let coeff: Vec<(f64, f64)> = (1..=n_max)
+        .map(|n| {
+            let kn = n as f64 * k;
+            let (mut re, mut im) = (0.0, 0.0);
+            for &(x, z) in prof {
+                let (sn, cn) = (kn * x).sin_cos();
+                re += (z - mean_level_m) * cn;
+                im -= (z - mean_level_m) * sn;
+            }
+            let gain = (-0.5 * (kn * sigma_m).powi(2)).exp();
+            (2.0 * re / np / gain, 2.0 * im / np / gain)
+        })
+        .collect();
+    let p1 = coeff[0].1.atan2(coeff[0].0);
+    coeff
+        .iter()
+        .enumerate()
+        .map(|(j, &(re, im))| {
+            let rel = im.atan2(re) - (j + 1) as f64 * p1;
+            // wrap to (-pi, pi]
+            let tau = 2.0 * std::f64::consts::PI;
+            let w = rel - tau * ((rel + std::f64::consts::PI) / tau).ceil() + tau;
+            (re.hypot(im), if j == 0 { 0.0 } else { w })
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn harmonics_of_a_steady_train_are_bound_and_a_free_one_swings_the_phase() {
+        // 4 wavelengths of 2 m on 800 columns, a steady train with its crest at x_c = 0.37 m
+        let (l, xc, mean) = (2.0, 0.37, 0.3);
+        let k = 2.0 * std::f64::consts::PI / l;
+        let a = [0.054, 0.015, 0.004, 0.0013];
+        let xs: Vec<f64> = (0..800).map(|i| (i as f64 + 0.5) * 0.01).collect();
+        let steady = |x: f64| {
+            mean + a
+                .iter()
+                .enumerate()
+                .map(|(j, an)| an * ((j + 1) as f64 * k * (x - xc)).cos())
+                .sum::<f64>()
+        };
+        let prof: Vec<(f64, f64)> = xs.iter().map(|&x| (x, steady(x))).collect();
+        let h = surface_harmonics(&prof, mean, l, 0.0, 4);
+        for (j, &(amp, ph)) in h.iter().enumerate() {
+            // exact discrete orthogonality on whole wavelengths: round-off only
+            assert!((amp - a[j]).abs() < 1e-12, "A{} {amp} vs {}", j + 1, a[j]);
+            assert!(ph.abs() < 1e-9, "phase {} {ph}", j + 1);
+        }
+        // a free third harmonic of a fifth of the bound one, a quarter period ahead of it:
+        // amplitude sqrt(1.04) A3, relative phase -atan(0.2) = -11.31 degrees (shifted to +x)
+        let free = |x: f64| 0.2 * a[2] * (3.0 * k * (x - xc) - 0.5 * std::f64::consts::PI).cos();
+        let prof: Vec<(f64, f64)> = xs.iter().map(|&x| (x, steady(x) + free(x))).collect();
+        let h = surface_harmonics(&prof, mean, l, 0.0, 4);
+        assert!((h[2].0 - 1.04f64.sqrt() * a[2]).abs() < 1e-12);
+        assert!((h[2].1.to_degrees() + 0.2f64.atan().to_degrees()).abs() < 1e-9);
+        assert!((h[1].0 - a[1]).abs() < 1e-12 && h[1].1.abs() < 1e-9);
+        // a Gaussian smoothing of sigma is undone: cos(n k x) exp(-(n k sigma)^2 / 2)
+        let sigma = 0.0225;
+        let prof: Vec<(f64, f64)> = xs
+            .iter()
+            .map(|&x| {
+                let z = a
+                    .iter()
+                    .enumerate()
+                    .map(|(j, an)| {
+                        let kn = (j + 1) as f64 * k;
+                        an * (-0.5 * (kn * sigma).powi(2)).exp() * (kn * (x - xc)).cos()
+                    })
+                    .sum::<f64>();
+                (x, mean + z)
+            })
+            .collect();
+        let h = surface_harmonics(&prof, mean, l, sigma, 4);
+        for (j, &(amp, _)) in h.iter().enumerate() {
+            assert!(
+                (amp - a[j]).abs() < 1e-12,
+                "smoothed A{} {amp} vs {}",
+                j + 1,
+                a[j]
+            );
+        }
+    }
+
     use super::*;
 
     #[test]
