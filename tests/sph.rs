@@ -770,6 +770,12 @@ fn issue_5_resume_keeps_probe_rows_of_any_length() {
     }
     let counts: std::collections::BTreeSet<usize> = per_t.values().copied().collect();
     assert!(counts.len() > 1, "crests per output {counts:?}");
+    // every crest has a row of 10 fields; what a short track cannot have is left empty, never NaN
+    let tracks = std::fs::read_to_string(full.join("crest_tracks.csv")).unwrap();
+    assert!(!tracks.contains("NaN"), "{tracks}");
+    for line in tracks.lines() {
+        assert_eq!(line.split(',').count(), 10, "{line}");
+    }
 }
 
 fn state_bits(w: &SphWorld) -> Vec<u64> {

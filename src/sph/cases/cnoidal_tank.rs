@@ -87,7 +87,8 @@
 //! `crest.csv` (`t_s, crest_x_m, crest_height_m`, CONTRACT.md): the used crest with the longest
 //! track, over its used samples; `crests.csv`: every crest at every output (`t_s, crest_id,
 //! crest_x_m, crest_height_m, used`); `crest_tracks.csv`: one row per crest (`crest_id, t_first_s,
-//! t_last_s, x_first_m, x_last_m, samples_used, celerity_m_s, height_start_m, height_end_m, used`).
+//! t_last_s, x_first_m, x_last_m, samples_used, celerity_m_s, height_start_m, height_end_m, used`;
+//! the celerity and heights empty for a crest with fewer than three used samples).
 //! The crest height is the crest elevation above the still-water level. JSON:
 //! `celerity_m_s` (pooled straight-line fit of position against time over the used crests,
 //! one intercept per crest), `celerity_theory_m_s` (stream function), `celerity_error`,
@@ -728,30 +729,29 @@ impl CaseProbe for CnoidalProbe {
                 .map(|&i| (tr.samples[i].0, tr.samples[i].1))
                 .collect();
             let c = super::crest::line_fit(&used).map(|(_, b)| b);
-            let hs = |v: &[usize]| {
-                if v.is_empty() {
-                    f64::NAN
-                } else {
-                    v.iter().map(|&i| tr.samples[i].2).sum::<f64>() / v.len() as f64
-                }
-            };
+            let hs = |v: &[usize]| v.iter().map(|&i| tr.samples[i].2).sum::<f64>() / v.len() as f64;
             let u = &tr.used;
+            // a crest with fewer than three used samples has no start or end height, and one
+            // without a fit no celerity: those fields are left empty (not NaN)
             let (h0, h1) = if u.len() >= 3 {
-                (hs(&u[..3]), hs(&u[u.len() - 3..]))
+                (
+                    format!("{:e}", hs(&u[..3])),
+                    format!("{:e}", hs(&u[u.len() - 3..])),
+                )
             } else {
-                (f64::NAN, f64::NAN)
+                (String::new(), String::new())
             };
+            let c = c
+                .filter(|v| v.is_finite())
+                .map_or(String::new(), |v| format!("{v:e}"));
             let _ = writeln!(
                 per,
-                "{id},{:e},{:e},{:e},{:e},{},{:e},{:e},{:e},{}",
+                "{id},{:e},{:e},{:e},{:e},{},{c},{h0},{h1},{}",
                 f.0,
                 l.0,
                 f.1,
                 l.1,
                 u.len(),
-                c.unwrap_or(f64::NAN),
-                h0,
-                h1,
                 u8::from(tr.is_used())
             );
             if tr.is_used() && long.is_none_or(|b| tr.used.len() > b.used.len()) {
