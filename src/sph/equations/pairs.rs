@@ -56,7 +56,14 @@
 //! 1.06-1.12 M particle-steps/s; renormalised with M gathered per particle (each pair from
 //! both sides) 0.574 M, 1.86 times the plain cost; with M summed over the strips, each pair
 //! once, 0.698 M, 1.6 times. The wave cases default to it since session 20
-//! ([`crate::sph::cases::wave_defaults`]).
+//! ([`crate::sph::cases::wave_defaults`]). Since session 27 the moments pass keeps each
+//! strip's neighbour lists (`StripLists`: 4 bytes a pair) and the pair pass reads them
+//! instead of scanning the cell block again; it recomputes the separations with the same
+//! operations, so the numbers are the scan's bit for bit (test
+//! `listed_pair_pass_equals_the_scan_bit_for_bit`; a 0.1 s cnoidal-tank run's tables and
+//! frames are byte-identical). Measured: 5.0 % fewer instructions on the cnoidal channel's
+//! `--bench` (callgrind, 5,340 particles, 200 steps: 23.76 against 25.01 G); wall time on
+//! a machine busy with two other runs moved by -8 to +14 %, too noisy to quote.
 //!
 //! Determinism: the sorted particles are cut into strips of [`STRIP_ROWS`] cell rows. A strip
 //! writes to its own particles and to the first row of the next strip (a pair's second
@@ -478,16 +485,22 @@ fn renormalisation_matrices<K: Kernel>(
     st: &[State],
     b: &ParticleSet,
     bstarts: &[u32],
+    lists: &mut StripLists,
 ) -> Vec<[f64; 3]> {
     use rayon::prelude::*;
     let s2 = c.support2;
     let beta = c.renormalisation_weight;
     // m = sum V (-F) r r^T, r = x_a - x_b, over the fluid pairs
     let mut moments = vec![[0.0f64; 3]; st.len()];
+    lists.resize_with(strips(grid), Vec::new);
     for phase in 0..2 {
-        let jobs = strip_jobs(grid, fstarts, phase, &mut moments);
-        let run = |(own, lo, out): ([usize; 2], usize, &mut [[f64; 3]])| {
-            strip_moments(k, s2, grid, cell, fstarts, st, own, lo, out)
+        let jobs: Vec<_> = strip_jobs(grid, fstarts, phase, &mut moments)
+            .into_iter()
+            .zip(strip_slots(grid, fstarts, phase, lists))
+            .collect();
+        type Job<'a> = (([usize; 2], usize, &'a mut [[f64; 3]]), &'a mut Vec<u32>);
+        let run = |((own, lo, out), list): Job| {
+            strip_moments(k, s2, grid, cell, fstarts, st, own, lo, out, list)
         };
         match pool {
             None => jobs.into_iter().for_each(run),
@@ -541,7 +554,8 @@ fn renormalisation_matrices<K: Kernel>(
 /// Add the fluid pairs' moment sums `sum_b V_b (-F) r r^T` (as `[xx, xz, zz]`, the volume
 /// `1/rho`: the mass is applied by the caller) of strip `own`'s particles to `out`, which
 /// holds the strip's write range starting at index `lo`; each pair once, with the neighbours
-/// after the particle in the sorted order, as [`strip_pairs`].
+/// after the particle in the sorted order, as [`strip_pairs`]. The strip's neighbour lists
+/// replace `list`'s content ([`StripLists`]).
 #[allow(clippy::too_many_arguments)]
 fn strip_moments<K: Kernel>(
     k: &K,
@@ -553,15 +567,17 @@ fn strip_moments<K: Kernel>(
     own: [usize; 2],
     lo: usize,
     out: &mut [[f64; 3]],
+    list: &mut Vec<u32>,
 ) {
     let mut nb = Neighbours::default();
+    list.clear();
     for i in own[0]..own[1] {
         let si = &st[i];
         let mut ranges = grid.block(cell[i], fstarts);
         for r in ranges.iter_mut() {
             r.0 = r.0.max(i + 1).min(r.1);
         }
-        let n = nb.collect(k, s2, si, st, &ranges);
+        let n = nb.collect_listed(k, s2, si, st, &ranges, list);
         let mut acc = [0.0f64; 3];
         for (nc, &(_, fac)) in nb.near[..n].iter().zip(&nb.rf[..n]) {
             let (xx, xz, zz) = (
@@ -618,6 +634,27 @@ fn strip_jobs<'a, T>(
     jobs
 }
 
+/// The elements of `slots` (one per strip) of the strips of one phase that [`strip_jobs`]
+/// gives jobs to, in its order.
+fn strip_slots<'a, T>(
+    grid: &CellGrid,
+    fstarts: &[u32],
+    phase: usize,
+    slots: &'a mut [T],
+) -> Vec<&'a mut T> {
+    slots
+        .iter_mut()
+        .enumerate()
+        .skip(phase)
+        .step_by(2)
+        .filter(|(s, _)| {
+            let (own, _) = strip_ranges(grid, fstarts, *s);
+            own[0] != own[1]
+        })
+        .map(|(_, t)| t)
+        .collect()
+}
+
 /// Whether the optional sums are needed.
 pub fn needs_extra(c: &Constants) -> bool {
     c.xsph_eps > 0.0 || c.shift
@@ -648,6 +685,18 @@ struct Candidate {
     j: usize,
 }
 
+/// Bits of a listed neighbour's index in a [`StripLists`] entry; the bits above hold the
+/// index of its cell range in [`CellGrid::block`] (0-5), whose periodic offset it takes.
+const LIST_INDEX_BITS: u32 = 29;
+
+/// Each strip's fluid neighbour lists, as found by the moments pass of the renormalised
+/// scheme and read again by the pair pass at the same positions: per particle of the strip
+/// in the sorted order, its count, then each neighbour as `j | range << LIST_INDEX_BITS`.
+/// The pair pass then reads its ~25 neighbours instead of scanning the block's ~150
+/// candidates, and recomputes their separations with the same operations, so the numbers
+/// are those of a scan.
+type StripLists = Vec<Vec<u32>>;
+
 /// One particle's fluid neighbours after it in the sorted order (scratch reused between
 /// particles): the neighbours, and the distance and kernel factor `(r, F)` of each.
 #[derive(Debug, Default)]
@@ -670,6 +719,38 @@ impl Neighbours {
         st: &[State],
         ranges: &[(usize, usize, f64)],
     ) -> usize {
+        let n = self.scan(s2, si, st, ranges, None);
+        self.factors(k, n);
+        n
+    }
+
+    /// [`Self::collect`], also appending the count and the neighbours to `list` (the
+    /// format of [`StripLists`]).
+    fn collect_listed<K: Kernel>(
+        &mut self,
+        k: &K,
+        s2: f64,
+        si: &State,
+        st: &[State],
+        ranges: &[(usize, usize, f64)],
+        list: &mut Vec<u32>,
+    ) -> usize {
+        let n = self.scan(s2, si, st, ranges, Some(list));
+        self.factors(k, n);
+        n
+    }
+
+    #[inline(always)]
+    /// The candidates' scan of [`Self::collect`]: the neighbours into `near`, their count
+    /// returned; with `list`, the count and each neighbour's index and range appended.
+    fn scan(
+        &mut self,
+        s2: f64,
+        si: &State,
+        st: &[State],
+        ranges: &[(usize, usize, f64)],
+        list: Option<&mut Vec<u32>>,
+    ) -> usize {
         let cand: usize = ranges.iter().map(|&(a, e, _)| e - a).sum();
         if self.near.len() < cand {
             self.near.resize(cand, Candidate::default());
@@ -677,7 +758,8 @@ impl Neighbours {
         }
         let near = &mut self.near[..cand];
         let mut n = 0;
-        for &(a, e, ox) in ranges {
+        let mut ends = [0usize; 6];
+        for (q, &(a, e, ox)) in ranges.iter().enumerate() {
             for (j, sj) in (a..e).zip(&st[a..e]) {
                 let dx = si.x - ox - sj.x;
                 let dz = si.z - sj.z;
@@ -686,12 +768,64 @@ impl Neighbours {
                 near[n] = Candidate { dx, dz, r2, j };
                 n += ((r2 < s2) & (r2 > 0.0)) as usize;
             }
+            if q < ends.len() {
+                ends[q] = n;
+            }
         }
+        if let Some(list) = list {
+            debug_assert!(ranges.len() <= ends.len());
+            list.push(n as u32);
+            let mut start = 0;
+            for (q, &end) in ends.iter().enumerate().take(ranges.len()) {
+                let tag = (q as u32) << LIST_INDEX_BITS;
+                list.extend(near[start..end].iter().map(|c| c.j as u32 | tag));
+                start = end;
+            }
+        }
+        n
+    }
+
+    /// The neighbours of `si` listed in `list` (the entries after a count in [`StripLists`]),
+    /// with their separations computed as [`Self::collect`] computes them, then their
+    /// distances and kernel factors. Returns the number of neighbours.
+    fn read_list<K: Kernel>(
+        &mut self,
+        k: &K,
+        si: &State,
+        st: &[State],
+        ranges: &[(usize, usize, f64)],
+        list: &[u32],
+    ) -> usize {
+        let n = list.len();
+        if self.near.len() < n {
+            self.near.resize(n, Candidate::default());
+            self.rf.resize(n, (0.0, 0.0));
+        }
+        const MASK: u32 = (1 << LIST_INDEX_BITS) - 1;
+        for (c, &e) in self.near[..n].iter_mut().zip(list) {
+            let j = (e & MASK) as usize;
+            let ox = ranges[(e >> LIST_INDEX_BITS) as usize].2;
+            let sj = &st[j];
+            let dx = si.x - ox - sj.x;
+            let dz = si.z - sj.z;
+            *c = Candidate {
+                dx,
+                dz,
+                r2: dx * dx + dz * dz,
+                j,
+            };
+        }
+        self.factors(k, n);
+        n
+    }
+
+    /// The distances and kernel factors of the first `n` neighbours, in a loop of their own
+    /// (off the pairs' dependency chain).
+    fn factors<K: Kernel>(&mut self, k: &K, n: usize) {
         for (c, rf) in self.near[..n].iter().zip(&mut self.rf[..n]) {
             let r = c.r2.sqrt();
             *rf = (r, k.grad_factor(r));
         }
-        n
     }
 }
 
@@ -700,6 +834,8 @@ impl Neighbours {
 /// [`needs_extra`]. `tau` holds the SPS stresses over rho^2 or is empty, `st` the packed
 /// state of every fluid particle. `EXTRA` is [`needs_extra`]: without it the optional sums
 /// are compiled out of the loop (they would otherwise hold registers in every pair).
+/// `list`, when given, is the strip's neighbour lists from the moments pass at these
+/// positions ([`StripLists`]), read instead of scanning the cell block.
 #[allow(clippy::too_many_arguments)]
 fn strip_pairs<K: Kernel, const EXTRA: bool>(
     k: &K,
@@ -715,6 +851,7 @@ fn strip_pairs<K: Kernel, const EXTRA: bool>(
     lo: usize,
     core: &mut [PairCore],
     extra: &mut [PairExtra],
+    list: Option<&[u32]>,
 ) {
     const NO_TAU: [f64; 3] = [0.0; 3];
     const IDENTITY: [f64; 3] = [1.0, 0.0, 1.0];
@@ -722,6 +859,7 @@ fn strip_pairs<K: Kernel, const EXTRA: bool>(
     let s2 = c.support2;
     debug_assert_eq!(EXTRA, !extra.is_empty());
     let mut nb = Neighbours::default();
+    let mut pos = 0;
     for i in own[0]..own[1] {
         let si = st[i];
         let ta = if c.sps { &tau[i] } else { &NO_TAU };
@@ -729,7 +867,15 @@ fn strip_pairs<K: Kernel, const EXTRA: bool>(
         for r in ranges.iter_mut() {
             r.0 = r.0.max(i + 1).min(r.1);
         }
-        let n = nb.collect(k, s2, &si, st, &ranges);
+        let n = match list {
+            Some(l) => {
+                let m = l[pos] as usize;
+                let n = nb.read_list(k, &si, st, &ranges, &l[pos + 1..pos + 1 + m]);
+                pos += 1 + m;
+                n
+            }
+            None => nb.collect(k, s2, &si, st, &ranges),
+        };
         let mut acc = PairCore::default();
         let mut acc_ex = PairExtra::default();
         for (nc, &(r, fac)) in nb.near[..n].iter().zip(&nb.rf[..n]) {
@@ -797,27 +943,41 @@ pub fn all_pairs<K: Kernel>(
     } else {
         Vec::new()
     };
+    let mut lists = StripLists::new();
     if c.renormalised {
-        *lm = renormalisation_matrices(pool, k, c, grid, &f.cell, fstarts, &st, b, bstarts);
+        *lm = renormalisation_matrices(
+            pool, k, c, grid, &f.cell, fstarts, &st, b, bstarts, &mut lists,
+        );
     } else {
         lm.clear();
     }
     let lm = &lm[..];
     for phase in 0..2 {
+        // empty unless renormalised: every job then scans
+        let mut phase_lists = strip_slots(grid, fstarts, phase, &mut lists).into_iter();
         let jobs: Vec<_> = strip_jobs(grid, fstarts, phase, &mut core[..])
             .into_iter()
             .zip(strip_jobs(grid, fstarts, phase, &mut extra[..]))
-            .map(|((own, lo, cc), (_, _, ee))| (own, lo, cc, ee))
+            .map(|((own, lo, cc), (_, _, ee))| {
+                (own, lo, cc, ee, phase_lists.next().map(|l| &l[..]))
+            })
             .collect();
-        let run = |(own, lo, cc, ee): ([usize; 2], usize, &mut [PairCore], &mut [PairExtra])| {
+        type Job<'a> = (
+            [usize; 2],
+            usize,
+            &'a mut [PairCore],
+            &'a mut [PairExtra],
+            Option<&'a [u32]>,
+        );
+        let run = |(own, lo, cc, ee, l): Job| {
             let cell = &f.cell;
             if ee.is_empty() {
                 strip_pairs::<K, false>(
-                    k, c, grid, cell, fstarts, tau, &st, &grad, lm, own, lo, cc, ee,
+                    k, c, grid, cell, fstarts, tau, &st, &grad, lm, own, lo, cc, ee, l,
                 )
             } else {
                 strip_pairs::<K, true>(
-                    k, c, grid, cell, fstarts, tau, &st, &grad, lm, own, lo, cc, ee,
+                    k, c, grid, cell, fstarts, tau, &st, &grad, lm, own, lo, cc, ee, l,
                 )
             }
         };
@@ -1015,7 +1175,18 @@ mod tests {
             let nob = ParticleSet::default();
             let lm = if renormalised {
                 let st = states(&c, &f);
-                renormalisation_matrices(None, &k, &c, &grid, &f.cell, &starts, &st, &nob, &[])
+                renormalisation_matrices(
+                    None,
+                    &k,
+                    &c,
+                    &grid,
+                    &f.cell,
+                    &starts,
+                    &st,
+                    &nob,
+                    &[],
+                    &mut StripLists::new(),
+                )
             } else {
                 Vec::new()
             };
@@ -1084,6 +1255,98 @@ mod tests {
                 let (c2, e2) = no_walls(Some(&pool), &k, &c, &grid, &f, &starts, &tau);
                 assert!(c2 == core && e2 == extra, "{threads} threads");
             }
+        }
+    }
+
+    #[test]
+    fn listed_pair_pass_equals_the_scan_bit_for_bit() {
+        // the pair pass reading the moments pass's neighbour lists must give the numbers of
+        // the scan it replaces, on an open and a periodic grid (the lists carry the
+        // periodic offset by range)
+        for periodic in [false, true] {
+            let (k, mut c, grid, mut f, tau0) = scene(periodic);
+            c.renormalised = true;
+            let mut starts = Vec::new();
+            CellSorter::default().sort(&grid, &mut f, &mut starts);
+            let tau: Vec<[f64; 3]> = f.id.iter().map(|&id| tau0[id as usize]).collect();
+            let st = states(&c, &f);
+            let nob = ParticleSet::default();
+            let mut lists = StripLists::new();
+            let lm = renormalisation_matrices(
+                None,
+                &k,
+                &c,
+                &grid,
+                &f.cell,
+                &starts,
+                &st,
+                &nob,
+                &[],
+                &mut lists,
+            );
+            let entries: usize = lists.iter().map(|l| l.len()).sum();
+            // one count per particle plus each pair once
+            let pairs = entries - f.len();
+            assert!(
+                pairs > 4 * f.len(),
+                "{pairs} pairs for {} particles",
+                f.len()
+            );
+            let n = f.len();
+            let (mut scanned, mut listed) =
+                (vec![PairCore::default(); n], vec![PairCore::default(); n]);
+            let (mut ex_s, mut ex_l) =
+                (vec![PairExtra::default(); n], vec![PairExtra::default(); n]);
+            for phase in 0..2 {
+                let slots = strip_slots(&grid, &starts, phase, &mut lists);
+                let jobs_s = strip_jobs(&grid, &starts, phase, &mut scanned[..]);
+                let jobs_l = strip_jobs(&grid, &starts, phase, &mut listed[..]);
+                let ex_js = strip_jobs(&grid, &starts, phase, &mut ex_s[..]);
+                let ex_jl = strip_jobs(&grid, &starts, phase, &mut ex_l[..]);
+                assert_eq!(slots.len(), jobs_s.len());
+                for ((((js, jl), es), el), l) in jobs_s
+                    .into_iter()
+                    .zip(jobs_l)
+                    .zip(ex_js)
+                    .zip(ex_jl)
+                    .zip(slots)
+                {
+                    strip_pairs::<WendlandC2, true>(
+                        &k,
+                        &c,
+                        &grid,
+                        &f.cell,
+                        &starts,
+                        &tau,
+                        &st,
+                        &[],
+                        &lm,
+                        js.0,
+                        js.1,
+                        js.2,
+                        es.2,
+                        None,
+                    );
+                    strip_pairs::<WendlandC2, true>(
+                        &k,
+                        &c,
+                        &grid,
+                        &f.cell,
+                        &starts,
+                        &tau,
+                        &st,
+                        &[],
+                        &lm,
+                        jl.0,
+                        jl.1,
+                        jl.2,
+                        el.2,
+                        Some(&l[..]),
+                    );
+                }
+            }
+            assert!(scanned.iter().any(|r| r.ax != 0.0));
+            assert!(scanned == listed && ex_s == ex_l, "periodic {periodic}");
         }
     }
 
@@ -1342,7 +1605,18 @@ mod tests {
         let mut bstarts = Vec::new();
         CellSorter::default().sort(&grid, &mut b, &mut bstarts);
         let st = states(&c, &f);
-        let lm = renormalisation_matrices(None, &k, &c, &grid, &f.cell, &starts, &st, &b, &bstarts);
+        let lm = renormalisation_matrices(
+            None,
+            &k,
+            &c,
+            &grid,
+            &f.cell,
+            &starts,
+            &st,
+            &b,
+            &bstarts,
+            &mut StripLists::new(),
+        );
         let (mut inner, mut top, mut bottom) = (0.0f64, Vec::new(), 0.0f64);
         for (i, l) in lm.iter().enumerate() {
             let (x, z) = (f.x[i], f.z[i]);
@@ -1375,7 +1649,18 @@ mod tests {
         let mut d = c.clone();
         d.renormalisation_floor = 0.5;
         d.renormalisation_wall_fraction = 0.02;
-        let ld = renormalisation_matrices(None, &k, &d, &grid, &f.cell, &starts, &st, &b, &bstarts);
+        let ld = renormalisation_matrices(
+            None,
+            &k,
+            &d,
+            &grid,
+            &f.cell,
+            &starts,
+            &st,
+            &b,
+            &bstarts,
+            &mut StripLists::new(),
+        );
         let mut capped = 0;
         for (i, (l, l0)) in ld.iter().zip(&lm).enumerate() {
             let z = f.z[i];
