@@ -663,7 +663,9 @@ fn verify(alpha: &str, dp: &str) {
 /// Session 23 (velocity taper, damping far end; CLI, 1 thread): +0.30 %, samples [0.905,
 /// 1.027], per-period means [0.960, 1.0], 6 crests used. Session 24, the default far end
 /// `train`: +0.26 %, [0.921, 1.005], [0.967, 1.0], 6 used, 962 s CPU: short on the decay at
-/// this resolution.
+/// this resolution. Session 27 at 30 per depth (dp 0.01 m, 42,000 particles, 2,649 s CPU):
+/// +0.16 %, [0.945, 1.004], [0.972, 1.0], 6 used: still 0.5 % short, on crests tracked for 4
+/// periods (about 1 % of height lost per second of travel), so the test stays at 20 per depth.
 #[test]
 #[ignore]
 fn issue_6_cnoidal_train_alpha_0_2() {

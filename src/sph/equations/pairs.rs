@@ -436,7 +436,7 @@ fn density_gradients<K: Kernel>(
     let one = |nb: &mut Neighbours, i: usize| -> [f64; 2] {
         let si = &st[i];
         let ranges = grid.block(cell[i], fstarts);
-        let n = nb.collect(k, s2, si, st, &ranges);
+        let n = nb.collect(k, s2, si, st, &ranges, None);
         // m = sum V (-F) r r^T (symmetric), g = sum V (rho_b - rho_a) F r, r = x_a - x_b
         let (mut mxx, mut mxz, mut mzz, mut gx, mut gz) = (0.0, 0.0, 0.0, 0.0, 0.0);
         for (nc, &(_, fac)) in nb.near[..n].iter().zip(&nb.rf[..n]) {
@@ -577,7 +577,7 @@ fn strip_moments<K: Kernel>(
         for r in ranges.iter_mut() {
             r.0 = r.0.max(i + 1).min(r.1);
         }
-        let n = nb.collect_listed(k, s2, si, st, &ranges, list);
+        let n = nb.collect(k, s2, si, st, &ranges, Some(&mut *list));
         let mut acc = [0.0f64; 3];
         for (nc, &(_, fac)) in nb.near[..n].iter().zip(&nb.rf[..n]) {
             let (xx, xz, zz) = (
@@ -711,6 +711,8 @@ impl Neighbours {
     /// candidates are written unconditionally and kept by advancing the count (no branch to
     /// mispredict on the distance test), and the square roots and kernel factors are taken
     /// in a separate loop, off the pairs' dependency chain. Returns the number of neighbours.
+    /// With `list`, the count and the neighbours are also appended to it (the format of
+    /// [`StripLists`]).
     fn collect<K: Kernel>(
         &mut self,
         k: &K,
@@ -718,24 +720,9 @@ impl Neighbours {
         si: &State,
         st: &[State],
         ranges: &[(usize, usize, f64)],
+        list: Option<&mut Vec<u32>>,
     ) -> usize {
-        let n = self.scan(s2, si, st, ranges, None);
-        self.factors(k, n);
-        n
-    }
-
-    /// [`Self::collect`], also appending the count and the neighbours to `list` (the
-    /// format of [`StripLists`]).
-    fn collect_listed<K: Kernel>(
-        &mut self,
-        k: &K,
-        s2: f64,
-        si: &State,
-        st: &[State],
-        ranges: &[(usize, usize, f64)],
-        list: &mut Vec<u32>,
-    ) -> usize {
-        let n = self.scan(s2, si, st, ranges, Some(list));
+        let n = self.scan(s2, si, st, ranges, list);
         self.factors(k, n);
         n
     }
@@ -874,7 +861,7 @@ fn strip_pairs<K: Kernel, const EXTRA: bool>(
                 pos += 1 + m;
                 n
             }
-            None => nb.collect(k, s2, &si, st, &ranges),
+            None => nb.collect(k, s2, &si, st, &ranges, None),
         };
         let mut acc = PairCore::default();
         let mut acc_ex = PairExtra::default();
@@ -1162,31 +1149,39 @@ mod tests {
         (k, c, grid, f, tau)
     }
 
+    /// Sort the scene by cell; returns the cell starts and `tau0` in the sorted order (the
+    /// ids record the permutation, so each stress follows its particle).
+    fn sort(grid: &CellGrid, f: &mut ParticleSet, tau0: &[[f64; 3]]) -> (Vec<u32>, Vec<[f64; 3]>) {
+        let mut starts = Vec::new();
+        CellSorter::default().sort(grid, f, &mut starts);
+        let tau = f.id.iter().map(|&id| tau0[id as usize]).collect();
+        (starts, tau)
+    }
+
+    /// The renormalisation matrices of a sorted scene without walls, its neighbour lists
+    /// into `lists`.
+    fn no_wall_matrices(
+        k: &WendlandC2,
+        c: &Constants,
+        grid: &CellGrid,
+        f: &ParticleSet,
+        starts: &[u32],
+        lists: &mut StripLists,
+    ) -> Vec<[f64; 3]> {
+        let st = states(c, f);
+        let nob = ParticleSet::default();
+        renormalisation_matrices(None, k, c, grid, &f.cell, starts, &st, &nob, &[], lists)
+    }
+
     #[test]
     fn strips_equal_the_gather_on_open_and_periodic_grids_and_any_thread_count() {
         for (periodic, renormalised) in [(false, false), (true, false), (false, true), (true, true)]
         {
             let (k, mut c, grid, mut f, tau0) = scene(periodic);
             c.renormalised = renormalised;
-            let mut starts = Vec::new();
-            // sort (the ids record the permutation, so tau follows its particle)
-            CellSorter::default().sort(&grid, &mut f, &mut starts);
-            let tau: Vec<[f64; 3]> = f.id.iter().map(|&id| tau0[id as usize]).collect();
-            let nob = ParticleSet::default();
+            let (starts, tau) = sort(&grid, &mut f, &tau0);
             let lm = if renormalised {
-                let st = states(&c, &f);
-                renormalisation_matrices(
-                    None,
-                    &k,
-                    &c,
-                    &grid,
-                    &f.cell,
-                    &starts,
-                    &st,
-                    &nob,
-                    &[],
-                    &mut StripLists::new(),
-                )
+                no_wall_matrices(&k, &c, &grid, &f, &starts, &mut StripLists::new())
             } else {
                 Vec::new()
             };
@@ -1266,24 +1261,10 @@ mod tests {
         for periodic in [false, true] {
             let (k, mut c, grid, mut f, tau0) = scene(periodic);
             c.renormalised = true;
-            let mut starts = Vec::new();
-            CellSorter::default().sort(&grid, &mut f, &mut starts);
-            let tau: Vec<[f64; 3]> = f.id.iter().map(|&id| tau0[id as usize]).collect();
+            let (starts, tau) = sort(&grid, &mut f, &tau0);
             let st = states(&c, &f);
-            let nob = ParticleSet::default();
             let mut lists = StripLists::new();
-            let lm = renormalisation_matrices(
-                None,
-                &k,
-                &c,
-                &grid,
-                &f.cell,
-                &starts,
-                &st,
-                &nob,
-                &[],
-                &mut lists,
-            );
+            let lm = no_wall_matrices(&k, &c, &grid, &f, &starts, &mut lists);
             let entries: usize = lists.iter().map(|l| l.len()).sum();
             // one count per particle plus each pair once
             let pairs = entries - f.len();
@@ -1311,38 +1292,25 @@ mod tests {
                     .zip(ex_jl)
                     .zip(slots)
                 {
-                    strip_pairs::<WendlandC2, true>(
-                        &k,
-                        &c,
-                        &grid,
-                        &f.cell,
-                        &starts,
-                        &tau,
-                        &st,
-                        &[],
-                        &lm,
-                        js.0,
-                        js.1,
-                        js.2,
-                        es.2,
-                        None,
-                    );
-                    strip_pairs::<WendlandC2, true>(
-                        &k,
-                        &c,
-                        &grid,
-                        &f.cell,
-                        &starts,
-                        &tau,
-                        &st,
-                        &[],
-                        &lm,
-                        jl.0,
-                        jl.1,
-                        jl.2,
-                        el.2,
-                        Some(&l[..]),
-                    );
+                    let runs = [(js, es.2, None), (jl, el.2, Some(&l[..]))];
+                    for ((own, lo, cc), ee, list) in runs {
+                        strip_pairs::<WendlandC2, true>(
+                            &k,
+                            &c,
+                            &grid,
+                            &f.cell,
+                            &starts,
+                            &tau,
+                            &st,
+                            &[],
+                            &lm,
+                            own,
+                            lo,
+                            cc,
+                            ee,
+                            list,
+                        );
+                    }
                 }
             }
             assert!(scanned.iter().any(|r| r.ax != 0.0));
@@ -1605,18 +1573,13 @@ mod tests {
         let mut bstarts = Vec::new();
         CellSorter::default().sort(&grid, &mut b, &mut bstarts);
         let st = states(&c, &f);
-        let lm = renormalisation_matrices(
-            None,
-            &k,
-            &c,
-            &grid,
-            &f.cell,
-            &starts,
-            &st,
-            &b,
-            &bstarts,
-            &mut StripLists::new(),
-        );
+        let matrices = |c: &Constants| {
+            let mut lists = StripLists::new();
+            renormalisation_matrices(
+                None, &k, c, &grid, &f.cell, &starts, &st, &b, &bstarts, &mut lists,
+            )
+        };
+        let lm = matrices(&c);
         let (mut inner, mut top, mut bottom) = (0.0f64, Vec::new(), 0.0f64);
         for (i, l) in lm.iter().enumerate() {
             let (x, z) = (f.x[i], f.z[i]);
@@ -1649,18 +1612,7 @@ mod tests {
         let mut d = c.clone();
         d.renormalisation_floor = 0.5;
         d.renormalisation_wall_fraction = 0.02;
-        let ld = renormalisation_matrices(
-            None,
-            &k,
-            &d,
-            &grid,
-            &f.cell,
-            &starts,
-            &st,
-            &b,
-            &bstarts,
-            &mut StripLists::new(),
-        );
+        let ld = matrices(&d);
         let mut capped = 0;
         for (i, (l, l0)) in ld.iter().zip(&lm).enumerate() {
             let z = f.z[i];
