@@ -685,6 +685,9 @@ fn issue_6_cnoidal_train_alpha_0_2() {
 /// train behind a zone relaxing to it, no taper; CLI, 1 thread): +0.05 %, [0.862, 1.024],
 /// [0.961, 1.0], 8 used, 1,255 s CPU; at 40 per depth (dp 0.0075 m) the interior crests stay
 /// in [0.953, 1.009] of their start to 5.95 s of 7.74 (the run did not finish in the session).
+/// Session 27, 40 per depth to the end (~9,100 s CPU): +0.05 %, [0.935, 1.009], [0.972, 1.0],
+/// 8 used: the crests tracked longest leave the band after 7 s, at the troughs of the free
+/// third harmonic's 1.24 s beat (docs/verification.md), so the test stays at 20 per depth.
 #[test]
 #[ignore]
 fn issue_6_cnoidal_train_alpha_0_4() {
