@@ -62,8 +62,10 @@
 //! operations, so the numbers are the scan's bit for bit (test
 //! `listed_pair_pass_equals_the_scan_bit_for_bit`; a 0.1 s cnoidal-tank run's tables and
 //! frames are byte-identical). Measured: 5.0 % fewer instructions on the cnoidal channel's
-//! `--bench` (callgrind, 5,340 particles, 200 steps: 23.76 against 25.01 G); wall time on
-//! a machine busy with two other runs moved by -8 to +14 %, too noisy to quote.
+//! `--bench` (callgrind, 5,340 particles, 200 steps: 23.76 against 25.01 G); `--bench`, 1
+//! thread, four alternating runs each with the machine otherwise idle: the cnoidal tank
+//! (18,660 particles) best 0.698 against 0.673 M particle-steps/s (+4 %, mean +6 %), the
+//! channel (5,340, in cache) 0.739 against 0.763 M (within the runs' +-5 % spread).
 //!
 //! Determinism: the sorted particles are cut into strips of [`STRIP_ROWS`] cell rows. A strip
 //! writes to its own particles and to the first row of the next strip (a pair's second
