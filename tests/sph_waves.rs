@@ -923,6 +923,110 @@ fn issue_6_cnoidal_channel_packing_evens_the_lattice_and_keeps_the_surface() {
     assert_eq!(f.len(), laid.world.fluid.len());
 }
 
+/// Mean nearest-neighbour distance over dp of the tank's fluid particles in each 0.1 m of
+/// `[x0, x1)` (neighbours searched over the bins either side too), and the top particle's
+/// height per bin, m.
+fn tank_lattice_stats(c: &Case, x0: f64, x1: f64) -> (Vec<f64>, Vec<f64>) {
+    let f = &c.world.fluid;
+    let dp = c.world.params.dp_m;
+    let bins = ((x1 - x0) / 0.1).round() as usize;
+    let near: Vec<usize> = (0..f.len())
+        .filter(|&i| f.x[i] >= x0 - 0.1 && f.x[i] < x1 + 0.1)
+        .collect();
+    let (mut sum, mut count, mut top) = (vec![0.0; bins], vec![0usize; bins], vec![f64::MIN; bins]);
+    for &i in &near {
+        if f.x[i] < x0 || f.x[i] >= x1 {
+            continue;
+        }
+        let best = near
+            .iter()
+            .filter(|&&j| j != i)
+            .map(|&j| (f.x[i] - f.x[j]).hypot(f.z[i] - f.z[j]))
+            .fold(f64::INFINITY, f64::min);
+        let k = (((f.x[i] - x0) / 0.1) as usize).min(bins - 1);
+        sum[k] += best / dp;
+        count[k] += 1;
+        top[k] = top[k].max(f.z[i]);
+    }
+    let mean = sum.iter().zip(&count).map(|(s, &c)| s / c as f64).collect();
+    (mean, top)
+}
+
+/// The closest any fluid particle of `c` comes to a boundary particle, over dp.
+fn closest_to_a_wall(c: &Case) -> f64 {
+    let (f, b) = (&c.world.fluid, &c.world.bound);
+    let mut wall = f64::INFINITY;
+    for i in 0..f.len() {
+        for j in 0..b.len() {
+            wall = wall.min((f.x[i] - b.x[j]).hypot(f.z[i] - b.z[j]));
+        }
+    }
+    wall / c.world.params.dp_m
+}
+
+/// `pack` in the tank (as the channel's, above): 1,000 passes even out the still lattice the
+/// H/h 0.4 train stretches (here 10 per depth: 0.1 m bins from 0.80 dp laid to 0.97-1.04 dp packed, measured), keep the
+/// surface where it was laid and the water off the bed, paddle and far wall (the walls held
+/// as they stand at t = 0), and the particles carry the stream function's velocities and
+/// pressure at their new positions. Bad `pack` and `pack_surface` values are refused.
+#[test]
+fn issue_6_cnoidal_tank_packing_evens_the_lattice_and_keeps_the_walls() {
+    let base = [("alpha", "0.4"), ("dp_m", "0.03"), ("threads", "1")];
+    let laid = case(&base);
+    let mut kv = base.to_vec();
+    kv.push(("pack", "1000"));
+    let packed = case(&kv);
+    assert_eq!(packed.world.fluid.len(), laid.world.fluid.len());
+    let dp = 0.03;
+    for (x0, x1) in [(0.0, 2.0), (6.0, 8.0), (12.0, 14.0)] {
+        let (nn0, top0) = tank_lattice_stats(&laid, x0, x1);
+        let (nn1, top1) = tank_lattice_stats(&packed, x0, x1);
+        eprintln!("[{x0}, {x1}) m: nearest neighbour / dp per 0.1 m, laid {nn0:.3?}");
+        eprintln!("packed {nn1:.3?}");
+        let lo0 = nn0.iter().cloned().fold(f64::INFINITY, f64::min);
+        assert!(lo0 < 0.88, "the laid lattice is stretched: {lo0}");
+        for (k, (&a, (&t0, &t1))) in nn1.iter().zip(top0.iter().zip(&top1)).enumerate() {
+            assert!((0.95..=1.05).contains(&a), "[{x0}, {x1}) bin {k}: {a}");
+            assert!(
+                (t1 - t0).abs() < 0.25 * dp,
+                "[{x0}, {x1}) bin {k}: top {t0} -> {t1}"
+            );
+        }
+    }
+    // laid: 0.904 dp (the paddle's corner), packed 0.885 dp (measured)
+    let (wall0, wall1) = (closest_to_a_wall(&laid), closest_to_a_wall(&packed));
+    eprintln!("closest to a wall particle: laid {wall0:.3} dp, packed {wall1:.3} dp");
+    assert!(
+        wall1 > 0.8,
+        "a fluid particle {wall1} dp from a wall particle"
+    );
+    let wave = reference_wave(0.3, 0.4, 2.0).unwrap();
+    let f = &packed.world.fluid;
+    let rho = |z_m: f64, x_m: f64| {
+        let p = 1000.0 * wave.pressure_over_density(x_m, z_m - 0.3, 0.0);
+        packed.world.consts.eos.density(p.max(0.0))
+    };
+    for i in (0..f.len()).step_by(89) {
+        let (u, w) = wave.velocity(f.x[i], f.z[i] - 0.3, 0.0);
+        assert!(
+            (f.u[i] - u).abs() < 1e-12 && (f.w[i] - w).abs() < 1e-12,
+            "particle {i}: ({}, {}) vs theory ({u}, {w})",
+            f.u[i],
+            f.w[i]
+        );
+        let r = rho(f.z[i], f.x[i]);
+        assert!(
+            (f.rho[i] - r).abs() < 1e-9,
+            "particle {i}: rho {} vs {r}",
+            f.rho[i]
+        );
+    }
+    for bad in [("pack", "-1"), ("pack", "2.5"), ("pack_surface", "hex")] {
+        let e = build_case("cnoidal-tank", &sets(&[bad])).unwrap_err();
+        assert!(e.to_string().contains(bad.0), "{e}");
+    }
+}
+
 fn volume_surface_against_theory(phase: f64, lattice: &str) {
     let c = channel(&[
         ("dp_m", "0.015"),

@@ -212,17 +212,13 @@
 
 use super::cnoidal_tank::{CnoidalProbe, Generation, reference_wave};
 use super::streamline_lattice::streamline_lattice;
-use super::surface_fill::{Lattice, ghost_layer, lattice_columns, push_columns};
+use super::surface_fill::{Lattice, Packing, lattice_columns, push_columns};
 use super::{
     Built, CaseKeys, CaseSpec, add_wall_line, finish_ids, hydrostatic_density, sound_speed,
     wall_layers,
 };
 use crate::sph::{ParticleSet, SphError, SphParams, SphWorld, Tait};
 use crate::waves::WaveKinematics;
-
-/// The packing passes' diffusion coefficient over h^2 ([`SphWorld::pack`]): 0.5, with the
-/// per-pass cap of 0.2 dp; 1,000 passes even out the still lattice's stretch (session 7).
-const PACK_D_OVER_H2: f64 = 0.5;
 
 /// The case's registration.
 pub(super) const SPEC: CaseSpec = CaseSpec {
@@ -348,54 +344,28 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
     let margin = 4.0 * params.h_m();
     let dom = [0.0, length, -ext - margin, top + margin + depth];
     // particle packing (module docs)
-    let pack = k.number("pack", 0.0)?;
-    if !(pack >= 0.0 && pack.fract() == 0.0 && pack <= 1e6) {
-        return Err(SphError::invalid(
-            "pack",
-            format!("a whole number of packing passes (0 to 1e6), got {pack}"),
-        ));
-    }
-    let ghosts_on = match k.raw("pack_surface").unwrap_or("ghosts").trim() {
-        "ghosts" => true,
-        "band" => false,
-        other => {
-            return Err(SphError::invalid(
-                "pack_surface",
-                format!("expected one of ghosts, band, got {other:?}"),
-            ));
-        }
-    };
-    if streamline && pack > 0.0 {
+    let packing = Packing::from_keys(k)?;
+    if streamline && packing.passes > 0 {
         return Err(SphError::invalid(
             "pack",
             "packing would undo the streamline lattice (lattice = streamline needs pack = 0)",
         ));
     }
-    let mut packing_params = params.clone();
+    let packing_params = params.clone();
     let mut w = SphWorld::new(params, fluid, bound.clone(), dom, c0, Vec::new())?
         .with_periodic_x(0.0, length)?;
-    if pack > 0.0 {
+    if packing.passes > 0 {
         // pack against a ghost layer above the surface, in a world of its own (module docs);
         // `band`: no ghosts, the shifting's own-div-r surface band (session 7)
-        let layers = (2.0 * packing_params.h_m() / dp).ceil() as usize + 1;
-        let mut walls = bound;
-        if ghosts_on {
-            let ghosts = ghost_layer(&cols, layers, rho0);
-            for i in 0..ghosts.len() {
-                walls.push_boundary(0, ghosts.x[i], ghosts.z[i], rho0, [0.0, 0.0], 0);
-            }
-        } else {
-            packing_params.shifting_region = false;
-        }
-        let fluid = w.fluid.clone();
-        finish_ids(&fluid, &mut walls);
-        let mut pw = SphWorld::new(packing_params, fluid, walls, dom, c0, Vec::new())?
-            .with_periodic_x(0.0, length)?;
-        pw.pack(pack as usize, PACK_D_OVER_H2);
-        let mut at = vec![(0.0, 0.0); w.fluid.len()];
-        for i in 0..pw.fluid.len() {
-            at[pw.fluid.id[i] as usize] = (pw.fluid.x[i], pw.fluid.z[i]);
-        }
+        let at = packing.positions(
+            &packing_params,
+            &w.fluid,
+            &bound,
+            &cols,
+            dom,
+            c0,
+            Some(length),
+        )?;
         // the periodic wrap, then the theory's state at the packed positions
         for i in 0..w.fluid.len() {
             let (x, z) = at[w.fluid.id[i] as usize];

@@ -68,6 +68,18 @@
 //!   runs to the wall and the zone, stopping the train it holds at t = 0, sends a long wave up
 //!   the tank (1.41 mm; at 40 per depth each crest dips by up to 10 %, session 23).
 //!
+//! # The lattice (`lattice`, `pack`, `pack_surface`)
+//!
+//! As the channel's ([`super::cnoidal_channel`], whose module docs give what each was
+//! measured to change there): `lattice = still` (default) or `square` lays the columns;
+//! `pack = N` (default 0) packs them for N passes ([`super::surface_fill::Packing`]) against
+//! a ghost layer above the surface (`pack_surface = ghosts`, default) or with the shifting's
+//! surface band (`band`), with the bed, the paddle and the far wall held where they stand at
+//! t = 0, and the initial state is then read at the packed positions (test
+//! `issue_6_cnoidal_tank_packing_evens_the_lattice_and_keeps_the_walls`: at 10 per depth and
+//! H/h 0.4, 1,000 passes take the 0.1 m bins' mean nearest-neighbour spacing from 0.80-0.98 dp
+//! to 0.97-1.04 dp). A particle that packing would move out of the tank is an error.
+//!
 //! # Which crests are used (BRIEF section 6: only interior crests are permanent)
 //!
 //! The far end's zone covers the last `damping_wavelengths` (default 1.5) wavelengths, from
@@ -117,7 +129,7 @@
 //! c = 1.55 m/s), and the crest heights dip by 2-3 % together on that beat.
 
 use super::crest::{crest, volume_profile};
-use super::surface_fill::{Lattice, lattice_columns, push_columns};
+use super::surface_fill::{Lattice, Packing, lattice_columns, push_columns};
 use super::wavemaker::{Piston, PistonDrive, PistonWall};
 use super::{
     Built, CaseKeys, CaseProbe, CaseSpec, add_wall_line, finish_ids, hydrostatic_density,
@@ -146,6 +158,8 @@ pub(super) const SPEC: CaseSpec = CaseSpec {
         "initial_taper",
         "relaxation_wavelengths",
         "far_end",
+        "pack",
+        "pack_surface",
     ],
     defaults,
     build,
@@ -993,7 +1007,8 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
     // the initial lattice (surface_fill::Lattice; default still, as the channel's)
     let lattice = Lattice::from_keys(k, Lattice::Still)?;
     let cols = lattice_columns(lattice, 0.0, length, dp, |_| 0.0, surface, depth);
-    push_columns(&mut fluid, &cols, |x, z| match generation {
+    // the initial state at (x, z): (u, w, rho)
+    let state = |x: f64, z: f64| match generation {
         Generation::Initial => {
             let (u, w) = wave.velocity(x, z - depth, 0.0);
             let f = weight(x);
@@ -1010,7 +1025,8 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
             (f * u, f * w + w_extra, eos.density(pressure(x, z).max(0.0)))
         }
         Generation::Piston => (0.0, 0.0, hydrostatic_density(&eos, g, depth, z)),
-    });
+    };
+    push_columns(&mut fluid, &cols, state);
     let top = depth + 2.0 * wave.crest_m + 4.0 * dp;
     let drive = PistonDrive {
         x_wave_m: 0.0,
@@ -1108,6 +1124,31 @@ fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {
         -ext - margin,
         top + margin + depth,
     ];
+    // particle packing (`pack`, `pack_surface`: as the channel's, module docs there), with
+    // the paddle and the far wall held where they stand at t = 0; then the initial state at
+    // the packed positions
+    let packing = Packing::from_keys(k)?;
+    if packing.passes > 0 {
+        let at = packing.positions(&params, &fluid, &bound, &cols, dom, c0, None)?;
+        for i in 0..fluid.len() {
+            let (x, z) = at[fluid.id[i] as usize];
+            if !(x > 0.0 && x < length && z > 0.0) {
+                return Err(SphError::invalid(
+                    "pack",
+                    format!(
+                        "packing moved fluid particle {} out of the tank, to ({x}, {z}) m",
+                        fluid.id[i]
+                    ),
+                ));
+            }
+            let (u, ww, rho) = state(x, z);
+            fluid.x[i] = x;
+            fluid.z[i] = z;
+            fluid.u[i] = u;
+            fluid.w[i] = ww;
+            fluid.rho[i] = rho;
+        }
+    }
     let mut w = SphWorld::new(params, fluid, bound, dom, c0, motions)?;
     w.container = Some(Container {
         x_min: piston.face_range_m().0,

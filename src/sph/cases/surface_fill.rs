@@ -10,8 +10,8 @@
 //! widths are finally scaled by a common factor (1 +- dp / (2 L)) so that the columns span
 //! exactly `[x0, x1]`.
 
-use super::CaseKeys;
-use crate::sph::{ParticleSet, SphError};
+use super::{CaseKeys, finish_ids};
+use crate::sph::{ParticleSet, SphError, SphParams, SphWorld};
 
 /// The initial lattice of a wave case (its `lattice` key).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -214,6 +214,97 @@ pub fn ghost_layer(cols: &[Column], layers: usize, rho0: f64) -> ParticleSet {
         }
     }
     set
+}
+
+/// The packing passes' diffusion coefficient over h^2 ([`SphWorld::pack`]): 0.5, with the
+/// per-pass cap of 0.2 dp; 1,000 passes even out the still lattice's stretch (session 7).
+pub const PACK_D_OVER_H2: f64 = 0.5;
+
+/// How a laid lattice is packed before a wave run: the `pack` (passes) and `pack_surface`
+/// (`ghosts` or `band`) keys of the cnoidal channel and tank. Module docs of
+/// [`super::cnoidal_channel`] say what each does and what it was measured to change.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Packing {
+    /// Packing passes ([`SphWorld::pack`]); 0 packs nothing.
+    pub passes: usize,
+    /// Pack against a ghost layer continuing every column above the surface
+    /// ([`ghost_layer`]); `false`: no ghosts, the shifting's own-`div r` surface band.
+    pub ghosts: bool,
+}
+
+impl Packing {
+    /// The `pack` (default 0) and `pack_surface` (default `ghosts`) keys of `keys`.
+    pub fn from_keys(keys: &CaseKeys) -> Result<Self, SphError> {
+        let pack = keys.number("pack", 0.0)?;
+        if !(pack >= 0.0 && pack.fract() == 0.0 && pack <= 1e6) {
+            return Err(SphError::invalid(
+                "pack",
+                format!("a whole number of packing passes (0 to 1e6), got {pack}"),
+            ));
+        }
+        let ghosts = match keys.raw("pack_surface").unwrap_or("ghosts").trim() {
+            "ghosts" => true,
+            "band" => false,
+            other => {
+                return Err(SphError::invalid(
+                    "pack_surface",
+                    format!("expected one of ghosts, band, got {other:?}"),
+                ));
+            }
+        };
+        Ok(Self {
+            passes: pack as usize,
+            ghosts,
+        })
+    }
+
+    /// The positions, indexed by particle id, that `self.passes` packing passes give the
+    /// `fluid` laid on `cols` between the fixed `walls` (their particles held where they are
+    /// and in group 0, so that moving walls pack as they stand at t = 0), in a world of their
+    /// own over `dom` (periodic in x over `[0, period_m)` if given). Positions are not wrapped.
+    #[allow(clippy::too_many_arguments)]
+    pub fn positions(
+        &self,
+        params: &SphParams,
+        fluid: &ParticleSet,
+        walls: &ParticleSet,
+        cols: &[Column],
+        dom: [f64; 4],
+        c0_m_s: f64,
+        period_m: Option<f64>,
+    ) -> Result<Vec<(f64, f64)>, SphError> {
+        let mut packing_params = params.clone();
+        let mut walls = walls.clone();
+        walls.group.iter_mut().for_each(|g| *g = 0);
+        if self.ghosts {
+            let layers = (2.0 * params.h_m() / params.dp_m).ceil() as usize + 1;
+            let ghosts = ghost_layer(cols, layers, params.rho0_kg_m3);
+            for i in 0..ghosts.len() {
+                walls.push_boundary(
+                    0,
+                    ghosts.x[i],
+                    ghosts.z[i],
+                    params.rho0_kg_m3,
+                    [0.0, 0.0],
+                    0,
+                );
+            }
+        } else {
+            packing_params.shifting_region = false;
+        }
+        let fluid = fluid.clone();
+        finish_ids(&fluid, &mut walls);
+        let mut pw = SphWorld::new(packing_params, fluid, walls, dom, c0_m_s, Vec::new())?;
+        if let Some(period) = period_m {
+            pw = pw.with_periodic_x(0.0, period)?;
+        }
+        pw.pack(self.passes, PACK_D_OVER_H2);
+        let mut at = vec![(f64::NAN, f64::NAN); pw.fluid.len()];
+        for i in 0..pw.fluid.len() {
+            at[pw.fluid.id[i] as usize] = (pw.fluid.x[i], pw.fluid.z[i]);
+        }
+        Ok(at)
+    }
 }
 
 #[cfg(test)]
