@@ -426,8 +426,8 @@ fn issue_6_far_end_train_sends_nothing_back_up_the_tank() {
     // (the same lattice up to 10 m; what its far end sends reaches x 8.5 m after 5 s). At
     // this resolution the SPH wave itself decays by 10-30 % (`issue_6_cnoidal_train_coarse`),
     // which the far zone corrects and so partly reflects: measured 0.71 mm with `train`, 2.34
-    // mm with `damping` (session 24); the bounds, half the damping's and 1.2 % of H, leave
-    // twice that.
+    // mm with `damping` (session 24); 0.72 and 2.52 mm under the inviscid default (session
+    // 28); the bounds, half the damping's and 1.2 % of H, leave twice that.
     let times = [1.5, 2.0, 2.5, 3.0, 3.5];
     let kv = |end: &'static str, len: &'static str| {
         [
@@ -467,7 +467,8 @@ fn issue_6_relaxation_zone_makes_the_crests_the_piston_makes_too_low() {
     // structure: the crests made during the run are then as high as those that stood in the
     // tank at t = 0 (same places, same windows, same numerical decay), which they are not
     // without it. H/h = 0.4 at 8 per depth in a 10 m tank, three periods of analysis
-    // (session 23: made over initial 1.012 with the zone, 0.877 without; the band of 4 %
+    // (session 23: made over initial 1.012 with the zone, 0.877 without; session 28, the
+    // inviscid default: 1.012 and 0.893; the band of 4 %
     // allows for the samples' jitter at this resolution, a third of the piston's deficit).
     let kv = |n: &'static str| {
         [
@@ -535,7 +536,7 @@ fn issue_6_cnoidal_train_coarse() {
     // [0.904, 1.031]; with the taper applied to the stream function (divergence-free) and
     // the zone, -0.08 %, [0.898, 1.032]; session 24, with the default far end `train` (the
     // wall moves with the train behind a zone that relaxes to it; no taper): -0.17 %, [0.932,
-    // 1.029].
+    // 1.029]; session 28, inviscid (the case's default since): +0.006 %, [0.960, 1.043].
     let s = train(&[
         ("alpha", "0.4"),
         ("dp_m", "0.0375"),
@@ -771,8 +772,9 @@ fn issue_6_cnoidal_channel_coarse() {
     // first. Each crest crosses the seam more than once: the two crests must stay two tracks
     // (unwrapped across the ends). Celerity: the issue's 2 % (measured -0.18 %, 2026-12-14).
     // Heights: at H = 1.5 dp the train loses energy to particle noise (about 3 % of the height
-    // per period at H/dp 2, see the issue-6 note); measured [0.854, 1.021] of the start, bound
-    // [0.8, 1.05].
+    // per period at H/dp 2, see the issue-6 note); measured [0.854, 1.021] of the start
+    // (session 28, inviscid, the case's default since: [0.974, 1.033], celerity +0.05 %),
+    // bound [0.8, 1.05].
     let s = channel_train(&[("dp_m", "0.04"), ("periods", "2"), ("threads", "1")]);
     assert_eq!(scalar(&s, "crests_tracked"), 2.0);
     assert_eq!(scalar(&s, "crests_used"), 2.0);

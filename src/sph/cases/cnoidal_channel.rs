@@ -244,6 +244,8 @@ fn defaults(p: &mut SphParams) {
     p.output_every_s = 0.05;
     p.t_end_s = 0.0;
     super::wave_defaults(p);
+    // inviscid, as the tank (its module docs, "Viscosity") and this case's checks
+    p.alpha = 0.0;
 }
 
 fn build(params: SphParams, k: &CaseKeys) -> Result<Built, SphError> {

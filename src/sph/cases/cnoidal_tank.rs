@@ -80,6 +80,19 @@
 //! H/h 0.4, 1,000 passes take the 0.1 m bins' mean nearest-neighbour spacing from 0.80-0.98 dp
 //! to 0.97-1.04 dp). A particle that packing would move out of the tank is an error.
 //!
+//! # Viscosity (inviscid by default)
+//!
+//! The case runs without artificial viscosity (`alpha = 0`; delta-SPH's density diffusion
+//! and the renormalised gradients of [`super::wave_defaults`] keep it stable: at 20 per depth,
+//! H/h 0.4, clustering 0.04 % of pairs, no droplet reset, no particle through a wall), as the
+//! channel's check does. The wave cases' alpha = 0.01 (a kinematic viscosity `alpha c0 h / 8`,
+//! 7.6e-4 m^2/s at 20 per depth) was the tank's decay: fitting each used crest's record with
+//! a trend and one sinusoid (session 28, H/h 0.4, 1 thread), the height fell by 1.3-1.6 % per
+//! second of travel at 20 per depth (h = 2.5 dp, packed) and 0.9-1.1 %/s at 40 (h = 2 dp),
+//! against 0.15-0.4 %/s inviscid at 20 per depth (H/h 0.2: 0.5-0.8 %/s); the per-period means
+//! end at 0.991 (H/h 0.4) and 0.985 (H/h 0.2) against 0.961 and 0.967. `--set viscosity=0.01`
+//! gives the old default back.
+//!
 //! # Which crests are used (BRIEF section 6: only interior crests are permanent)
 //!
 //! The far end's zone covers the last `damping_wavelengths` (default 1.5) wavelengths, from
@@ -124,9 +137,19 @@
 //! bound one. Because the initial train is the same in every wavelength, what it releases
 //! is too, and every crest of the interior sees the beat at once: in the study's tank at 30
 //! per depth (H/h 0.4, session 25) the third harmonic's phase swings by +-10 degrees
-//! (a free part ~0.17 of it, ~0.7 mm) with a period of 1.3 s, the beat
-//! `(L/3) / (c - c_3)` = 1.24 s of a free third harmonic (linear speed c_3 = 1.02 m/s against
-//! c = 1.55 m/s), and the crest heights dip by 2-3 % together on that beat.
+//! (a part ~0.17 of it, ~0.7 mm) with a period of 1.3 s, and the crest heights dip by 2-3 %
+//! together on it. Sessions 25-27 read this as the beat of a free third harmonic,
+//! `(L/3) / (c - c_3)` = 1.24 s (linear speed c_3 = 1.02 m/s against c = 1.55 m/s). Session
+//! 28 measured the period instead: the rotating part of the complex A_3 turns at 4.6-4.8
+//! rad/s relative to the first harmonic (1.30-1.36 s; a free third harmonic: 5.0 rad/s), and
+//! A_2's too at 20 per depth (4.4 rad/s, where a free second harmonic would turn at 2.1);
+//! a sinusoid fitted to each crest's record has a period of 1.36-1.39 s at 20 per depth and
+//! 1.27-1.41 s at 40, at or above the wave period T = 1.29 s. That is what a crest meets riding
+//! a pattern of one cycle per wavelength fixed in the water, or drifting forward with the surface
+//! water at ~0.1 m/s, the pattern [`super::cnoidal_channel`]'s module docs describe (its
+//! period-mean level's hump, sessions 6-16), rather than a free harmonic. Its amplitude grows
+//! over the run, and is larger without viscosity (3.1-4.0 % inviscid at 20 per depth, H/h 0.4,
+//! against 1.5-2.0 % with alpha = 0.01; 0.8-1.2 % at 40 per depth with it).
 
 use super::crest::{crest, volume_profile};
 use super::surface_fill::{Lattice, Packing, lattice_columns, push_columns};
@@ -173,6 +196,10 @@ fn defaults(p: &mut SphParams) {
     p.t_end_s = 0.0;
     // h = 2 dp and a free-slip bed (see `super::wave_defaults`)
     super::wave_defaults(p);
+    // inviscid (delta-SPH only), as the channel's check: the artificial viscosity's alpha =
+    // 0.01 took 1.3-1.6 % of the crest height per second of travel at 20 per depth and
+    // 0.9-1.1 %/s at 40, against 0.15-0.8 %/s without (session 28, module docs)
+    p.alpha = 0.0;
 }
 
 /// How the initial train is brought to still water over the damping zone
