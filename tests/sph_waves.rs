@@ -648,9 +648,17 @@ fn issue_6_cnoidal_tank_measures_the_surface_harmonics_of_its_train() {
 }
 
 /// The issue's verification: celerity within 2 % of the stream-function celerity and interior
-/// crest heights within 5 % of their start over 5 periods, at the case's default resolution.
-fn verify(alpha: &str, dp: &str) {
-    let s = train(&[("alpha", alpha), ("dp_m", dp), ("threads", "1")]);
+/// crest heights within 5 % of their start over 5 periods, in the study's tank under the
+/// case's defaults (inviscid since session 28) at 30 per depth, with the channel check's
+/// lattice: h = 2.5 dp, packed for 1,000 passes against the ghost layer.
+fn verify(alpha: &str) {
+    let s = train(&[
+        ("alpha", alpha),
+        ("dp_m", "0.01"),
+        ("h_over_dp", "2.5"),
+        ("pack", "1000"),
+        ("threads", "1"),
+    ]);
     assert!(scalar(&s, "crests_used") >= 3.0);
     let e = scalar(&s, "celerity_error");
     assert!(e.abs() < 0.02, "celerity error {e}");
@@ -666,11 +674,17 @@ fn verify(alpha: &str, dp: &str) {
 /// `train`: +0.26 %, [0.921, 1.005], [0.967, 1.0], 6 used, 962 s CPU: short on the decay at
 /// this resolution. Session 27 at 30 per depth (dp 0.01 m, 42,000 particles, 2,649 s CPU):
 /// +0.16 %, [0.945, 1.004], [0.972, 1.0], 6 used: still 0.5 % short, on crests tracked for 4
-/// periods (about 1 % of height lost per second of travel), so the test stays at 20 per depth.
+/// periods (about 1 % of height lost per second of travel). Session 28: that loss was the
+/// artificial viscosity (alpha 0.01, the wave cases' default then); inviscid at 20 per depth
+/// (h = 2 dp, no packing) [0.948, 1.015], per-period means 0.985, 898 s CPU; as this test
+/// (inviscid, 30 per depth, h = 2.5 dp, packed; CLI, 1 thread, the other core busy): celerity
+/// -0.08 %, samples [0.982, 1.013], per-period means [0.995, 1.0], 6 crests used, 3,018 s
+/// CPU (each used crest's record: a trend of -0.14 to -0.23 % per second and a modulation of
+/// 0.4-0.75 % with the wave's period).
 #[test]
-#[ignore]
+#[ignore = "slow: 42,000 particles for 7.7 s of waves (about 50 minutes of one core)"]
 fn issue_6_cnoidal_train_alpha_0_2() {
-    verify("0.2", "0.015");
+    verify("0.2");
 }
 
 /// Session 22 (CLI, the renormalised default): 20 per depth as this test, celerity -0.08 %,
@@ -687,12 +701,19 @@ fn issue_6_cnoidal_train_alpha_0_2() {
 /// [0.961, 1.0], 8 used, 1,255 s CPU; at 40 per depth (dp 0.0075 m) the interior crests stay
 /// in [0.953, 1.009] of their start to 5.95 s of 7.74 (the run did not finish in the session).
 /// Session 27, 40 per depth to the end (~9,100 s CPU): +0.05 %, [0.935, 1.009], [0.972, 1.0],
-/// 8 used: the crests tracked longest leave the band after 7 s, at the troughs of the free
-/// third harmonic's 1.24 s beat (docs/verification.md), so the test stays at 20 per depth.
+/// 8 used: the crests tracked longest leave the band after 7 s, at the troughs of a 1.3 s
+/// modulation on a decay of ~1 % per second. Session 28: the decay was the artificial
+/// viscosity (alpha 0.01, the wave cases' default then: a trend of -0.9 to -1.1 %/s at 40 per
+/// depth); inviscid at 20 per depth (h = 2 dp, no packing) the trend is -0.15 to -0.4 %/s,
+/// per-period means 0.991, but the modulation grows to 3-4 % (samples [0.907, 1.053]); as this
+/// test (inviscid, 30 per depth, h = 2.5 dp, packed; CLI, 1 thread, the other core busy):
+/// celerity -0.06 %, samples [0.963, 1.018], per-period means [0.996, 1.0], 7 crests used,
+/// 3,431 s CPU (trend -0.08 to -0.19 %/s, modulation 1.4-1.8 % with a period of 1.38-1.43
+/// s; docs/verification.md).
 #[test]
-#[ignore]
+#[ignore = "slow: 42,000 particles for 7.7 s of waves (about 60 minutes of one core)"]
 fn issue_6_cnoidal_train_alpha_0_4() {
-    verify("0.4", "0.015");
+    verify("0.4");
 }
 
 fn channel(kv: &[(&str, &str)]) -> Case {

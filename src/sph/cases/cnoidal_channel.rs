@@ -25,6 +25,8 @@
 //! [`super::wall_layers`] rows of dynamic boundary particles at the spacing `n L / round(n L /
 //! dp)` (so that the lattice is periodic), with the stream function's pressure continued
 //! below the bed. The cell list wraps in x ([`crate::sph::SphWorld::with_periodic_x`]).
+//! Inviscid by default since session 28, as the tank ([`super::cnoidal_tank`], "Viscosity");
+//! measurements below that do not say inviscid were made with the old alpha = 0.01.
 //!
 //! `pack = N` (default 0): before the run, N passes of particle packing
 //! ([`SphWorld::pack`]: the shifting displacement alone) against a ghost layer that continues
