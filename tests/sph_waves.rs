@@ -932,9 +932,16 @@ fn issue_6_cnoidal_channel_packing_evens_the_lattice_and_keeps_the_surface() {
     let (near, deep) = spacing_by_depth(&channel(&kv), 2.0);
     eprintln!("band: spacing / dp near the surface {near:.3}, below 5 dp {deep:.3}");
     assert!(near / deep < 0.95, "{near} against {deep}");
+    carries_the_theory_state(&packed, 97);
+    assert_eq!(packed.world.fluid.len(), laid.world.fluid.len());
+}
+
+/// Every `step`-th fluid particle of `c` (an H/h 0.4 train over 0.3 m, first crest at x = 0)
+/// carries the stream function's velocity and the density of its pressure at its position.
+fn carries_the_theory_state(c: &Case, step: usize) {
     let wave = reference_wave(0.3, 0.4, 2.0).unwrap();
-    let f = &packed.world.fluid;
-    for i in (0..f.len()).step_by(97) {
+    let f = &c.world.fluid;
+    for i in (0..f.len()).step_by(step) {
         let (u, w) = wave.velocity(f.x[i], f.z[i] - 0.3, 0.0);
         assert!(
             (f.u[i] - u).abs() < 1e-12 && (f.w[i] - w).abs() < 1e-12,
@@ -942,8 +949,14 @@ fn issue_6_cnoidal_channel_packing_evens_the_lattice_and_keeps_the_surface() {
             f.u[i],
             f.w[i]
         );
+        let p = 1000.0 * wave.pressure_over_density(f.x[i], f.z[i] - 0.3, 0.0);
+        let r = c.world.consts.eos.density(p.max(0.0));
+        assert!(
+            (f.rho[i] - r).abs() < 1e-9,
+            "particle {i}: rho {} vs {r}",
+            f.rho[i]
+        );
     }
-    assert_eq!(f.len(), laid.world.fluid.len());
 }
 
 /// Mean nearest-neighbour distance over dp of the tank's fluid particles in each 0.1 m of
@@ -1023,27 +1036,7 @@ fn issue_6_cnoidal_tank_packing_evens_the_lattice_and_keeps_the_walls() {
         wall1 > 0.8,
         "a fluid particle {wall1} dp from a wall particle"
     );
-    let wave = reference_wave(0.3, 0.4, 2.0).unwrap();
-    let f = &packed.world.fluid;
-    let rho = |z_m: f64, x_m: f64| {
-        let p = 1000.0 * wave.pressure_over_density(x_m, z_m - 0.3, 0.0);
-        packed.world.consts.eos.density(p.max(0.0))
-    };
-    for i in (0..f.len()).step_by(89) {
-        let (u, w) = wave.velocity(f.x[i], f.z[i] - 0.3, 0.0);
-        assert!(
-            (f.u[i] - u).abs() < 1e-12 && (f.w[i] - w).abs() < 1e-12,
-            "particle {i}: ({}, {}) vs theory ({u}, {w})",
-            f.u[i],
-            f.w[i]
-        );
-        let r = rho(f.z[i], f.x[i]);
-        assert!(
-            (f.rho[i] - r).abs() < 1e-9,
-            "particle {i}: rho {} vs {r}",
-            f.rho[i]
-        );
-    }
+    carries_the_theory_state(&packed, 89);
     for bad in [("pack", "-1"), ("pack", "2.5"), ("pack_surface", "hex")] {
         let e = build_case("cnoidal-tank", &sets(&[bad])).unwrap_err();
         assert!(e.to_string().contains(bad.0), "{e}");
