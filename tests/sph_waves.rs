@@ -705,7 +705,8 @@ fn issue_6_cnoidal_train_alpha_0_2() {
 /// modulation on a decay of ~1 % per second. Session 28: the decay was the artificial
 /// viscosity (alpha 0.01, the wave cases' default then: a trend of -0.9 to -1.1 %/s at 40 per
 /// depth); inviscid at 20 per depth (h = 2 dp, no packing) the trend is -0.15 to -0.4 %/s,
-/// per-period means 0.991, but the modulation grows to 3-4 % (samples [0.907, 1.053]); as this
+/// per-period means 0.991, but the modulation grows to 3-4 % (samples [0.907, 1.053]; with
+/// h = 2.5 dp and packed, [0.944, 1.025], 0.6 % short, 986 s CPU); as this
 /// test (inviscid, 30 per depth, h = 2.5 dp, packed; CLI, 1 thread, the other core busy):
 /// celerity -0.06 %, samples [0.963, 1.018], per-period means [0.996, 1.0], 7 crests used,
 /// 3,431 s CPU (trend -0.08 to -0.19 %/s, modulation 1.4-1.8 % with a period of 1.38-1.43

@@ -91,7 +91,10 @@
 //! second of travel at 20 per depth (h = 2.5 dp, packed) and 0.9-1.1 %/s at 40 (h = 2 dp),
 //! against 0.15-0.4 %/s inviscid at 20 per depth (H/h 0.2: 0.5-0.8 %/s); the per-period means
 //! end at 0.991 (H/h 0.4) and 0.985 (H/h 0.2) against 0.961 and 0.967. `--set viscosity=0.01`
-//! gives the old default back.
+//! gives the old default back. Inviscid at 30 per depth with h = 2.5 dp and `pack = 1000`
+//! (the check, tests/sph_waves.rs) the interior crests stay within [0.982, 1.013]
+//! (H/h 0.2) and [0.963, 1.018] (H/h 0.4) of their start; what remains is the modulation
+//! below (1.4-1.8 % at H/h 0.4).
 //!
 //! # Which crests are used (BRIEF section 6: only interior crests are permanent)
 //!
