@@ -25,6 +25,10 @@ fn solitary_rows_measure_celerity_and_height_at_a_coarse_resolution() {
     let rows = solitary_rows("coarse", &p, 0.05);
     assert_eq!(rows.len(), 2, "{rows:?}");
     let (c, k) = (&rows[0], &rows[1]);
+    eprintln!(
+        "coarse solitary rows: celerity error {:?}, height kept {:?}",
+        c.error, k.value
+    );
     for r in &rows {
         assert_eq!(r.status, "measured", "{r:?}");
         assert!(
@@ -39,7 +43,8 @@ fn solitary_rows_measure_celerity_and_height_at_a_coarse_resolution() {
     let c3 = (9.81 * 0.3 * (1.0 + e - e * e / 20.0 - 3.0 * e.powi(3) / 70.0)).sqrt();
     let reference = c.reference.unwrap();
     assert!((reference - c3).abs() < 2e-3 * c3, "{reference} vs {c3}");
-    // Celerity: measured -1.0 % at this resolution over 6 depths (+0.4 % over 10); the
+    // Celerity: measured -1.0 % at this resolution over 6 depths (+0.4 % over 10; 0.56 % off
+    // inviscid, the case's default since session 29); the
     // crest track jitters by about one spacing (0.0375 m) per output, which over the 4-depth
     // fit window (1.2 m, ~30 outputs) gives a slope uncertainty of about 1 %; the h = 2 dp
     // smoothing bias is +0.5 % at h/dp 10 (10 depths). 3 % is about three of those
@@ -50,7 +55,7 @@ fn solitary_rows_measure_celerity_and_height_at_a_coarse_resolution() {
     let err = c.error.unwrap();
     assert!((err - ((v - reference) / reference).abs()).abs() < 1e-12);
     assert!(err < 0.03, "celerity error {err}: {c:?}");
-    // Height retention: measured 0.949 after 6 depths. The study lost 43-51 % in 37 depths
+    // Height retention: measured 0.949 after 6 depths (0.981 inviscid, session 29). The study lost 43-51 % in 37 depths
     // (BRIEF section 4): about 9 % in 6 depths at that rate; the issue-6 target (90 % kept
     // after 30 depths) allows 2 % in 6. 0.90 fails the study's decay rate, with margin for
     // this coarse resolution.

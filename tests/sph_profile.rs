@@ -155,8 +155,9 @@ fn issue_6_profile_bad_input_names_the_key() {
 
 /// Coarse solitary wave (10 particles per depth, 10 depths of travel, the wave cases' h = 2 dp):
 /// measured (session 3) celerity +0.5 % above third order, 96.8 % of the height kept (with
-/// h = 1.5 dp it was +7.1 % and 90 %). The bounds, 2 % and 94 %, are the issue's celerity band
-/// and a margin of about half the measured loss for particle noise.
+/// h = 1.5 dp it was +7.1 % and 90 %); session 29, inviscid and renormalised (the default):
+/// +0.47 %, 99.15 % (alpha = 0.01: 98.6 %). The bounds, 2 % and 94 %, are the issue's
+/// celerity band and a margin of about half session 3's loss for particle noise.
 #[test]
 fn issue_6_solitary_tank_coarse() {
     let mut c = build_case(
@@ -198,8 +199,9 @@ fn solitary_verification(alpha: &str, dp: &str) {
     let cs = json_f(&s.scalars, "celerity_m_s");
     let kept = json_f(&s.scalars, "height_retained");
     eprintln!("solitary H/h {alpha}: c = {cs:.4} (theory {cth:.4}), height kept {kept:.4}");
-    // issue 6: >= 90 % after 30 depths, celerity within 2 % of third order (session 20, the
-    // renormalised default: H/h 0.2 kept 0.9754, c +0.64 %; 0.4 kept 0.9416, c -0.24 %)
+    // issue 6: >= 90 % after 30 depths, celerity within 2 % of third order (session 29, the
+    // inviscid default: H/h 0.2 kept 0.9917, c +0.63 %; 0.4 kept 0.9641, c -0.21 %; session
+    // 20 with alpha = 0.01: 0.9754, +0.64 %; 0.9416, -0.24 %)
     assert!(json_f(&s.scalars, "travel_depths") >= 29.0);
     assert!(kept >= 0.9, "height kept {kept}");
     assert!((cs / cth - 1.0).abs() <= 0.02, "celerity {cs} vs {cth}");

@@ -153,6 +153,15 @@
 //! period-mean level's hump, sessions 6-16), rather than a free harmonic. Its amplitude grows
 //! over the run, and is larger without viscosity (3.1-4.0 % inviscid at 20 per depth, H/h 0.4,
 //! against 1.5-2.0 % with alpha = 0.01; 0.8-1.2 % at 40 per depth with it).
+//!
+//! Session 29 measured the pattern in the frames (`docs/analysis/harmonic_pattern.py`): the
+//! wave's local first harmonic, demodulated over one period at each 5 dp column of x 2-10 m,
+//! varies by one cycle per wavelength, 1.0-1.1 % (0.55 mm) at 30 per depth from 3.75 s on
+//! (0.3 % at t = 0, the noise floor), with the second and third harmonics varying by 5 and
+//! 10-13 % of theirs; its phase moves forward at 0.15 m/s, so a crest meets it every
+//! `L / (c - v)` = 1.43 s, the crests' modulation period; the period-mean level has no such
+//! part (under 0.13 mm). A free wave cannot make the first harmonic's amplitude vary once
+//! per wavelength; docs/verification.md has the other runs.
 
 use super::crest::{crest, volume_profile};
 use super::surface_fill::{Lattice, Packing, lattice_columns, push_columns};

@@ -413,7 +413,8 @@ pub fn build_case(name: &str, overrides: &[(String, String)]) -> Result<Case, Sp
 ///   verification tests' settings): cnoidal channel H/h 0.4 crest samples [0.975, 1.007]
 ///   against [0.945, 1.020] (the band is 5 %), H/h 0.2 [0.981, 1.012] against [0.962,
 ///   1.006]; solitary tank 94.2 / 97.5 % of H/h 0.4 / 0.2 kept over 30 depths against 92.6 /
-///   95.5 %; Synolakis d/20 RMS 0.0117 / 0.0252 d at t* 15 / 20 against 0.0138 / 0.0264; the
+///   95.5 % (both with alpha 0.01; inviscid since session 29: 96.4 / 99.2 %); Synolakis d/20
+///   RMS 0.0117 / 0.0252 d at t* 15 / 20 against 0.0138 / 0.0264; the
 ///   1:15 train and the default site's realistic train plunge as before (lip x 5.103 against
 ///   5.075 m, 125.5 against 127.8 m). The pipeline's fidelity presets keep the plain
 ///   scheme: under this one the default study's barrel fit fails ([`crate::pipeline::fidelity`]).

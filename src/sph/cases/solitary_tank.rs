@@ -19,6 +19,17 @@
 //! (no ramp; the paddle starts while the target crest is still upstream, where its elevation
 //! is 1e-3 of the crest's). The crest is then tracked from the time the target crest has
 //! passed the paddle's final position by two depths; the rows before are not written.
+//!
+//! # Viscosity (inviscid by default)
+//!
+//! The case runs without artificial viscosity (`alpha = 0`), as the cnoidal cases do since
+//! session 28 ([`super::cnoidal_tank`], "Viscosity": there the wave cases' alpha = 0.01 was
+//! the train's decay); `--set viscosity=0.01` gives the old default back. Measured at 10 per
+//! depth over 30 depths (session 29, CLI, 1 thread, the ignored tests' settings; about 1 min
+//! each, 1.6 min with the piston), height retained and celerity against third order,
+//! inviscid against alpha = 0.01: H/h 0.2 0.992, +0.63 % (0.975, +0.64 %); H/h 0.4 0.964,
+//! -0.21 % (0.942, -0.24 %); with `generation = piston` H/h 0.2 0.996, +0.43 %, H/h 0.4
+//! 0.971, +0.03 %. At 10 depths (the default suite's coarse check) 0.991 against 0.986.
 
 use super::crest::{crest, line_fit, volume_profile};
 use super::surface_fill::{Lattice, lattice_columns, push_columns};
@@ -52,6 +63,8 @@ fn defaults(p: &mut SphParams) {
     p.t_end_s = 0.0;
     // h = 2 dp and a free-slip bed (see `super::wave_defaults`)
     super::wave_defaults(p);
+    // inviscid, as the cnoidal cases since session 28 (module docs, "Viscosity")
+    p.alpha = 0.0;
 }
 
 /// Crest tracking of a solitary wave.
