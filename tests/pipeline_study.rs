@@ -217,7 +217,9 @@ fn issue_9_tradeoff_table_and_pareto_plot() {
     assert!(seiche.len() >= 2, "{seiche:?}");
     assert!(seiche[seiche.len() - 1] <= seiche[0], "{seiche:?}");
     // The solitary wave at h = 2 dp (standard, fine; h/dp 20 and 32) is within the issue-6
-    // 2 % of third order over the 10-depth track (h/dp 10 at h = 2 dp gave +0.5 %).
+    // 2 % of third order over the 10-depth track (h/dp 10 at h = 2 dp gave +0.5 %; inviscid,
+    // the case's default since session 29, `tradeoff --no-scene --case solitary-tank`: +0.74,
+    // +0.83 and +0.87 % at draft, standard and fine, height kept 0.975, 0.987 and 0.982).
     for r in &rows[1..] {
         if r[c("case")] == "solitary-tank"
             && r[c("metric")] == "celerity vs third order"

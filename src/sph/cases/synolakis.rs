@@ -102,6 +102,7 @@
 //! | 25, renormalised default, water's edge (s20) | 14,369 | extrapolated, 0.003 | | | 0.5194 (-4.8 %) | (the convergence test) |
 //! | 30, renormalised default, water's edge (s20) | 20,693 | extrapolated, 0.003 | 0.0105 | 0.0338 | 0.5259 (-3.6 %; tip the same) | 819 s |
 //! | 25, plain, water's edge (s20) | 14,369 | extrapolated, 0.003 | 0.0119 | 0.0338 | 0.5495 (+0.8 %; tip 0.5499) | 326 s |
+//! | 20, renormalised default, inviscid (alpha 0, s29) | 9,196 | extrapolated, 0.003 | 0.0118 | 0.0371 | diverged at 5.74 s: a splash particle through the bed | 471 s wall |
 //! | 10 | 2,297 | continuity, 0 (h = 2 dp) | 0.019 | 0.041 | 0.182 | 67 s |
 //! | 15 | 5,171 | continuity, 0 | 0.017 | 0.026 | 0.425 | 180-230 s |
 //! | 20 | 9,196 | continuity, 0 | 0.013 | 0.030 | 0.533 (-2.3 %) | 507 s |
