@@ -73,7 +73,7 @@ fn issue_9_stability_corners_as_a_pipeline_mode_are_listed_in_the_report() {
 }
 
 #[test]
-#[ignore]
+#[ignore = "slow: 192 set-ups, 50 SPH steps each, about 8 minutes (497 s, session 5)"]
 fn issue_9_full_stability_matrix() {
     let dir = util::temp_dir("pipeline-stability-full");
     let cases =
@@ -130,7 +130,7 @@ fn issue_9_stability_corners_at_the_fine_resolution() {
 }
 
 #[test]
-#[ignore]
+#[ignore = "slow: the default study at draft and standard, about 13 minutes (37 s and 11 min 45 s, session 4)"]
 fn issue_9_default_study_end_to_end_at_draft_and_standard() {
     // The whole default study with its SPH scenario; needs the profile case.
     for fidelity in ["draft", "standard"] {
@@ -188,7 +188,7 @@ fn issue_9_default_study_end_to_end_at_draft_and_standard() {
 }
 
 #[test]
-#[ignore]
+#[ignore = "slow: every preset's verification cases and default scene, over 1.5 hours of one core (draft and standard 31 min, session 29; the fine scene alone over an hour)"]
 fn issue_9_tradeoff_table_and_pareto_plot() {
     let dir = util::temp_dir("pipeline-tradeoff");
     let out = dir.join("t");
