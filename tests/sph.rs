@@ -378,6 +378,12 @@ fn mm_z(t: f64) -> Option<f64> {
 ///   weight, `sph::equations::pairs`) the worst is 17.6 % at T = 2.95 and the mean over
 ///   1 <= T <= 3 12.5 % (plain: 17.3 %, 12.7 %; CLI runs of this test's case).
 ///
+/// - the wall model and the study's options (session 30, CLI, 54 x 54): the study's ghost
+///   Lennard-Jones and normal/tangential walls (once they held water,
+///   `issue_5_study_force_walls_carry_the_still_water`) 16.1 % and 17.2 %; XSPH 0.25 and
+///   0.5 18.5 % and 19.0 %; the study's set (cubic spline, predictor-corrector, XSPH 0.5)
+///   18.7 %; no density diffusion 15.7 %; h = 2 dp 15.2 %; Mach 0.05 16.3 %.
+///
 /// - the solver on the tall column (session 7, `issue_5_dambreak_tall_column_front_speed`):
 ///   against Martin and Moyce's n^2 = 2 data (two independent reproductions) the same solver
 ///   at the same a/54 runs at the experiment's speed and leads it by a constant release delay
@@ -832,12 +838,108 @@ fn issue_5_every_option_runs() {
         ("density_diffusion", "antuono"),
         ("gradient_correction", "renormalised"),
     ] {
-        let mut c = case("dambreak", &[("dp_m", &dp), (k, v), ("t_end_s", "0.03")]);
+        // to 0.1 s (T = 1.3): water its walls do not hold falls 5 cm, a whole column's
+        // height, by then, and the run stops (the study's walls did, up to session 30)
+        let mut c = case("dambreak", &[("dp_m", &dp), (k, v), ("t_end_s", "0.1")]);
         let s =
             run(&mut c, &RunOptions::default(), None).unwrap_or_else(|e| panic!("{k}={v}: {e}"));
         assert!(s.steps > 10, "{k}={v}");
         let front = s.state.probe.last().unwrap()[1];
         assert!(front > a && front < 3.0 * a, "{k}={v}: front {front}");
+        let d = diagnostics(&c.world);
+        assert_eq!(d.penetrated, 0, "{k}={v}");
+        let lowest = c
+            .world
+            .fluid
+            .z
+            .iter()
+            .cloned()
+            .fold(f64::INFINITY, f64::min);
+        // the bed's face is z = 0, its particle row (where the study's force walls act from)
+        // half a spacing below
+        assert!(
+            lowest > -0.5 * a / 12.0,
+            "{k}={v}: a fluid particle at z = {lowest} m, under the bed"
+        );
+    }
+}
+
+/// The study's force walls (BRIEF eqs. 20, 21) carry the water. Up to session 30 their
+/// accelerations were scaled by the particle mass (kg per metre, 0.001-0.02 in the cases)
+/// with the dynamic walls' `m_b`-weighted pair sums, and the ghost walls' strength D was 0
+/// unless given: with either option the still tank fell through its bed in free fall (the
+/// bottom row at w = -g t) and stopped with "particles left the domain" at 0.04 s in the
+/// study's dam break. Here the tank at dp = 0.05 m (10 rows) rests for 1 s on one row of
+/// force-wall particles: no particle through a wall (for these walls, behind the wall
+/// particles' line: `Diagnostics::penetrated`), the walls' force on the water equals its
+/// weight over the run (the time mean of the net force per kg, the fluid's mean vertical
+/// velocity over the time, is 0 against -g for water the walls do not hold: measured
+/// -0.0011 g on both, session 30; at the last step -0.012 g and -0.022 g as the water still
+/// rocks), and the water settles by less than the bottom row's room (its centre of mass falls
+/// 0.40 dp on the ghost walls, whose potential the energy balance books: total energy within
+/// 0.22 J/m of its start against 23 J/m in the walls' potential at the peak; 0.96 dp on the
+/// normal/tangential walls, which have no potential and, with A = 0.01 c0^2 / h, let the
+/// bottom row settle to 0.2 dp from the wall row; the bound is the row's dp to the wall
+/// row plus a quarter spacing for the lattice's rearrangement).
+/// What they do to the pressure (20 % and 53 % off rho g (eta - z) at this resolution, from
+/// the near-wall rows, against 0.4 % on dynamic walls) is the study's result, not asserted.
+#[test]
+fn issue_5_study_force_walls_carry_the_still_water() {
+    for wall in ["ghost-lj", "normal-tangential"] {
+        let mut c = case(
+            "hydrostatic",
+            &[
+                ("dp_m", "0.05"),
+                ("t_end_s", "1.0"),
+                ("output_every_s", "0.02"),
+                ("boundary", wall),
+            ],
+        );
+        let e0 = energy(&c.world);
+        let mean_z = |w: &SphWorld| w.fluid.z.iter().sum::<f64>() / w.fluid.len() as f64;
+        let z0 = mean_z(&c.world);
+        let s = run(&mut c, &RunOptions::default(), None).unwrap_or_else(|e| panic!("{wall}: {e}"));
+        let w = &c.world;
+        let d = diagnostics(w);
+        let g = 9.81;
+        let mean_az = w.fluid.az.iter().sum::<f64>() / w.fluid.len() as f64;
+        // the time mean of the net force over the run, as an acceleration: the fluid's mean
+        // vertical velocity (it starts at rest) over the time
+        let mean_w = w.fluid.w.iter().sum::<f64>() / w.fluid.len() as f64;
+        let net = mean_w / w.t_s;
+        let drop_dp = (z0 - mean_z(w)) / w.params.dp_m;
+        let e1 = energy(w);
+        let wall_pot_max = s.state.energy.iter().map(|r| r[5]).fold(0.0, f64::max);
+        eprintln!(
+            "{wall}: t {:.3} s, penetrated {}, mean a_z {:.3e} m/s2 ({:.4} g; over the run {:.5} g), centre of mass down {drop_dp:.3} dp, total energy {:.4} -> {:.4} J/m (wall potential peak {wall_pot_max:.3} J/m)",
+            w.t_s,
+            d.penetrated,
+            mean_az,
+            mean_az / g,
+            net / g,
+            e0.total_j,
+            e1.total_j
+        );
+        assert!(w.t_s > 0.999, "{wall}: stopped at {}", w.t_s);
+        assert_eq!(d.penetrated, 0, "{wall}");
+        // the walls carry the weight: water in free fall has mean a_z = -g
+        assert!(net.abs() < 0.01 * g, "{wall}: net force {net} m/s2 per kg");
+        assert!(
+            drop_dp > 0.0 && drop_dp < 1.25,
+            "{wall}: settled {drop_dp} dp"
+        );
+        if wall == "ghost-lj" {
+            // the Lennard-Jones potential is in the balance (BRIEF eq. 20): without it the
+            // total would be off by the walls' potential, 23 J/m at its peak here
+            assert!(wall_pot_max > 1.0, "wall potential {wall_pot_max}");
+            let dev = s
+                .state
+                .energy
+                .iter()
+                .map(|r| (r[6] - e0.total_j).abs())
+                .fold(0.0, f64::max);
+            assert!(dev < 0.05 * wall_pot_max, "energy off by {dev} J/m");
+        }
     }
 }
 

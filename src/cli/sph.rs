@@ -151,6 +151,10 @@ pub fn run(args: SphArgs) -> Result<(), CliError> {
         }
         m.insert("dp_m".into(), case.world.params.dp_m.into());
         m.insert("c0_m_s".into(), case.world.consts.eos.c0.into());
+        if case.world.consts.lj_d > 0.0 {
+            // the ghost walls' strength D, given or derived (BRIEF eq. 20)
+            m.insert("lj_strength_m2_s2".into(), case.world.consts.lj_d.into());
+        }
         // particle-steps at which a droplet's tension was released (sph::droplets)
         m.insert("droplet_resets".into(), case.world.droplet_resets.into());
         for (k, v) in summary.scalars {

@@ -2,6 +2,7 @@
 //! support), density extremes, wall penetration, momentum.
 
 use super::SphWorld;
+use super::params::BoundaryKind;
 
 /// Diagnostics of one state.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -17,7 +18,11 @@ pub struct Diagnostics {
     /// Highest fluid density, kg/m^3.
     pub rho_max_kg_m3: f64,
     /// Fluid particles through a wall: outside the container's walls, or behind the face
-    /// layer of any wall (see [`behind_a_wall_face`]).
+    /// layer of any wall (see [`behind_a_wall_face`]). The container is the dynamic walls'
+    /// inner faces; the study's force walls (BRIEF eqs. 20, 21) measure their force from the
+    /// wall particles' line, half a spacing behind the face, so for them that line is the
+    /// container's edge (their water rests between the two: 0.27 dp behind the face on the
+    /// normal/tangential walls of the dp = 0.05 m still tank).
     pub penetrated: usize,
 }
 
@@ -30,6 +35,11 @@ pub fn diagnostics(w: &SphWorld) -> Diagnostics {
         rho_min_kg_m3: f64::INFINITY,
         rho_max_kg_m3: f64::NEG_INFINITY,
         ..Default::default()
+    };
+    let slack = if w.consts.boundary == BoundaryKind::Dynamic {
+        0.0
+    } else {
+        0.5 * w.consts.dp
     };
     for i in 0..f.len() {
         d.rho_min_kg_m3 = d.rho_min_kg_m3.min(f.rho[i]);
@@ -50,9 +60,9 @@ pub fn diagnostics(w: &SphWorld) -> Diagnostics {
                 }
             }
         }
-        let outside = w
-            .container
-            .is_some_and(|c| f.x[i] < c.x_min || f.x[i] > c.x_max || f.z[i] < c.z_min);
+        let outside = w.container.is_some_and(|c| {
+            f.x[i] < c.x_min - slack || f.x[i] > c.x_max + slack || f.z[i] < c.z_min - slack
+        });
         if outside || behind_a_wall_face(w, i) {
             d.penetrated += 1;
         }

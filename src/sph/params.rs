@@ -198,7 +198,8 @@ pub struct SphParams {
     /// See `settling_steps`. Default 10.
     pub settling_reset_every: u32,
     /// Lennard-Jones strength D for ghost walls (BRIEF eq. 20), m^2/s^2; 0 means 5 g H with
-    /// the case's depth scale. Default 0.
+    /// H the initial water's height (`SphWorld::new`; the JSON reports the value used).
+    /// Default 0.
     pub lj_strength_m2_s2: f64,
     /// beta of the normal/tangential wall's approach term (BRIEF eq. 21). Default 1.
     pub nt_beta: f64,

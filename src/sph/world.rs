@@ -147,6 +147,7 @@ impl SphWorld {
         }
         let eos = Tait::new(p.rho0_kg_m3, c0_m_s);
         let gmag = (p.gravity_m_s2[0].powi(2) + p.gravity_m_s2[1].powi(2)).sqrt();
+        let lj_d = lennard_jones_strength(p, &fluid, gmag);
         let consts = Constants {
             h,
             dp: p.dp_m,
@@ -192,7 +193,7 @@ impl SphWorld {
                 0.0
             },
             boundary: p.boundary,
-            lj_d: p.lj_strength_m2_s2,
+            lj_d,
             nt_beta: p.nt_beta,
         };
         fluid.finish();
@@ -645,4 +646,31 @@ pub fn kernel_w(kind: KernelKind, h_m: f64, r_m: f64) -> f64 {
         KernelKind::CubicSplineTc => CubicSplineTc::with_h(h_m).w(r_m),
         KernelKind::Vaughan => Vaughan::with_h(h_m).w(r_m),
     }
+}
+
+/// Strength D of the study's ghost Lennard-Jones walls (BRIEF eq. 20), m^2/s^2: the
+/// `lj_strength_m2_s2` given, or, when it is 0 (the default), `5 g H` with H the initial
+/// water's height (the fluid's z extent plus one spacing), inside BRIEF's range gH to 10 gH.
+/// Without gravity (the elliptic drop) the scale is the fluid's largest initial speed
+/// squared. 0 for the other wall models, which do not use it.
+fn lennard_jones_strength(p: &SphParams, fluid: &ParticleSet, gmag_m_s2: f64) -> f64 {
+    if p.boundary != BoundaryKind::GhostLj {
+        return 0.0;
+    }
+    if p.lj_strength_m2_s2 > 0.0 {
+        return p.lj_strength_m2_s2;
+    }
+    let (lo, hi) = fluid
+        .z
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &z| {
+            (lo.min(z), hi.max(z))
+        });
+    let height_m = (hi - lo).max(0.0) + p.dp_m;
+    let v2 = fluid
+        .u
+        .iter()
+        .zip(&fluid.w)
+        .fold(0.0f64, |m, (u, w)| m.max(u * u + w * w));
+    (5.0 * gmag_m_s2 * height_m).max(v2)
 }

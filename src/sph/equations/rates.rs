@@ -185,6 +185,9 @@ pub fn fluid_rate<K: Kernel>(
     let grad = ex.grad;
     let fric = c.friction_k > 0.0;
     let (mut fb, mut fn_x, mut fn_z) = (0.0, 0.0, 0.0);
+    // the study's force walls (BRIEF eqs. 20, 21) give accelerations, m/s^2, not sums of
+    // m_b-weighted pair terms: they are kept apart from `ax`, `az`, which end times m_b
+    let (mut wx, mut wz) = (0.0, 0.0);
     let lone = core.neighbours == 0;
     // the particle's renormalisation matrix [L_xx, L_xz, L_zz] (the identity unless
     // gradient_correction = renormalised): its wall pairs' continuity and the P_a part of
@@ -274,8 +277,8 @@ pub fn fluid_rate<K: Kernel>(
                             let q2 = r02 / r2;
                             let q4 = q2 * q2;
                             let fm = c.lj_d * (q4 - q2) / r2;
-                            ax += fm * dx;
-                            az += fm * dz;
+                            wx += fm * dx;
+                            wz += fm * dz;
                             pot += c.lj_d * (0.25 * q4 - 0.5 * q2 + 0.25);
                         }
                     }
@@ -298,8 +301,8 @@ pub fn fluid_rate<K: Kernel>(
                                 let pp =
                                     0.5 * (1.0 + (std::f64::consts::PI * xt2.sqrt() / c.dp).cos());
                                 let fm = 0.5 * rr * pp;
-                                ax += fm * nx;
-                                az += fm * nz;
+                                wx += fm * nx;
+                                wz += fm * nz;
                             }
                         }
                     }
@@ -330,8 +333,8 @@ pub fn fluid_rate<K: Kernel>(
         floss = kf * speed * speed;
     }
     FluidRate {
-        ax: m * ax + c.g[0] + fx,
-        az: m * az + c.g[1] + fz,
+        ax: m * ax + wx + c.g[0] + fx,
+        az: m * az + wz + c.g[1] + fz,
         drho: m * drho + dterm,
         loss: m * (0.5 * lv + lvb) - pti * dterm + floss,
         sig,
@@ -474,7 +477,14 @@ pub fn wall_power<K: Kernel>(
         }
         total += pj;
     }
-    c.mass * c.mass * total
+    // dynamic walls' pair terms are m_b-weighted sums (times m_b = m here), the force walls'
+    // accelerations (fluid_rate); either way times the fluid particle's mass m_a = m
+    let per_pair = if c.boundary == BoundaryKind::Dynamic {
+        c.mass
+    } else {
+        1.0
+    };
+    c.mass * per_pair * total
 }
 
 /// Density rate of dynamic boundary particle `i` from its fluid neighbours (continuity,
@@ -647,6 +657,20 @@ mod tests {
     /// walls scaled by `visco_bound_factor`), positions jittered, velocities and densities
     /// varied, plain or renormalised at weight `beta`: the world after one evaluation.
     fn piston_tank(renormalised: bool, beta: f64, visco_bound_factor: f64) -> SphWorld {
+        piston_tank_on(
+            BoundaryKind::Dynamic,
+            renormalised,
+            beta,
+            visco_bound_factor,
+        )
+    }
+
+    fn piston_tank_on(
+        boundary: BoundaryKind,
+        renormalised: bool,
+        beta: f64,
+        visco_bound_factor: f64,
+    ) -> SphWorld {
         let dp = 0.01;
         let (length, depth) = (0.3, 0.15);
         let params = SphParams {
@@ -655,6 +679,7 @@ mod tests {
             visco_bound_factor,
             gradient_correction: renormalised,
             gradient_correction_weight: beta,
+            boundary,
             threads: 1,
             ..SphParams::default()
         };
@@ -728,6 +753,51 @@ mod tests {
                 s.wall_power_w
             );
         }
+    }
+
+    #[test]
+    fn the_rates_book_every_watt_with_moving_lennard_jones_walls() {
+        // the study's ghost walls (BRIEF eq. 20): d/dt (kinetic + gravitational + fluid
+        // compressive + the walls' Lennard-Jones potential) + dissipation = the moving wall's
+        // power. The potential's rate is a central difference of `wall_pot_j` over the
+        // velocities (+-eps s; the potential is C1 at r0, so the error is O(eps^2)). Up to
+        // session 30 the walls' accelerations were scaled by the particle mass (0.1 kg/m
+        // here) and the wall power by it once more: the balance was off by the walls' whole
+        // work.
+        let eps = 1e-6;
+        let advanced = |sign: f64| {
+            let mut w = piston_tank_on(BoundaryKind::GhostLj, false, 1.0, 1.0);
+            for i in 0..w.fluid.len() {
+                w.fluid.x[i] += sign * eps * w.fluid.u[i];
+                w.fluid.z[i] += sign * eps * w.fluid.w[i];
+            }
+            w.move_boundaries(sign * eps);
+            w.sort();
+            w.eval().wall_pot_j
+        };
+        let dpot = (advanced(1.0) - advanced(-1.0)) / (2.0 * eps);
+        let mut w = piston_tank_on(BoundaryKind::GhostLj, false, 1.0, 1.0);
+        let s = w.eval();
+        assert!(w.consts.lj_d > 0.0 && s.wall_pot_j > 0.0, "{s:?}");
+        let m = w.consts.mass;
+        let g = w.consts.g;
+        let f = &w.fluid;
+        let mut terms = [0.0f64; 3];
+        for i in 0..f.len() {
+            terms[0] += m * (f.u[i] * (f.ax[i] - g[0]) + f.w[i] * (f.az[i] - g[1]));
+            terms[1] += m * f.pt[i] * f.drho[i];
+        }
+        terms[2] = dpot;
+        let balance = terms.iter().sum::<f64>() + s.loss_w - s.wall_power_w;
+        let scale = terms.iter().map(|t| t.abs()).sum::<f64>() + s.loss_w.abs();
+        assert!(s.wall_power_w.abs() > 1e-3 * scale, "{s:?}");
+        assert!(dpot.abs() > 1e-3 * scale, "{dpot} of {scale}");
+        assert!(
+            balance.abs() < 1e-6 * scale,
+            "{terms:?} loss {} wall {} -> {balance:e} of {scale:e}",
+            s.loss_w,
+            s.wall_power_w
+        );
     }
 
     #[test]
