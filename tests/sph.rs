@@ -943,6 +943,91 @@ fn issue_5_study_force_walls_carry_the_still_water() {
     }
 }
 
+/// Each way a run can diverge (issue 5: NaN, a density outside the equation of state's
+/// range, a particle out of the domain, the step below 1/16 of the preferred step) stops the
+/// step with its own diagnosis, names the particle that caused it (by id, with its state;
+/// for a NaN, which reaches its neighbours within the step, among them) and leaves the world
+/// as it was before the step (so the last good frame is what is written). One fluid particle
+/// of a small dam break is spoiled each time: its velocity made NaN; its density doubled (the
+/// accepted range is 0.8-1.25 rho0); put 1 m along, past the domain's edge (a particle fast
+/// enough to get there in a step would collapse the step first); given 500 m/s upward (c0 is
+/// 10.6 m/s), for which the CFL condition asks 2.5e-7 s against the preferred 1.35e-4 s
+/// (session 30).
+#[test]
+fn issue_5_each_divergence_is_diagnosed_with_the_particle_that_caused_it() {
+    use surfbreak::sph::{DivergenceKind, SphError};
+    let a = 0.05715f64;
+    let dp = format!("{}", a / 12.0);
+    type Spoil = fn(&mut SphWorld, usize);
+    let spoils: [(&str, Spoil); 4] = [
+        ("nan", |w, i| w.fluid.u[i] = f64::NAN),
+        ("density", |w, i| w.fluid.rho[i] *= 2.0),
+        ("escaped", |w, i| w.fluid.x[i] += 1.0),
+        ("step", |w, i| w.fluid.w[i] = 500.0),
+    ];
+    for (tag, spoil) in spoils {
+        let mut c = case("dambreak", &[("dp_m", &dp), ("threads", "1")]);
+        for _ in 0..5 {
+            c.world.step().unwrap();
+        }
+        let w = &mut c.world;
+        // a NaN reaches every neighbour within the step, and the report lists the lowest
+        // ids of those at fault: spoil the particle of id 0 there, one inside the column else
+        let i = if tag == "nan" {
+            w.fluid.id.iter().position(|&k| k == 0).unwrap()
+        } else {
+            w.fluid.len() / 2
+        };
+        let id = w.fluid.id[i];
+        spoil(w, i);
+        let (t0, step0) = (w.t_s, w.step);
+        // positions by id (the step begins by sorting the particles into cell order)
+        let by_id = |w: &SphWorld| {
+            let mut v: Vec<(u32, u64, u64)> = (0..w.fluid.len())
+                .map(|k| {
+                    (
+                        w.fluid.id[k],
+                        w.fluid.x[k].to_bits(),
+                        w.fluid.z[k].to_bits(),
+                    )
+                })
+                .collect();
+            v.sort_unstable();
+            v
+        };
+        let x0 = by_id(w);
+        let err = w.step().expect_err(tag);
+        let SphError::Diverged {
+            step,
+            t_s,
+            kind,
+            count,
+            particles,
+        } = &err
+        else {
+            panic!("{tag}: {err}");
+        };
+        eprintln!("{tag}: {err}");
+        let want = match tag {
+            "nan" => matches!(kind, DivergenceKind::NotFinite),
+            "density" => matches!(kind, DivergenceKind::DensityOutOfRange { .. }),
+            "escaped" => matches!(kind, DivergenceKind::Escaped),
+            _ => {
+                matches!(kind, DivergenceKind::StepCollapsed { dt_s, preferred_s } if dt_s < &(preferred_s / 16.0))
+            }
+        };
+        assert!(want, "{tag}: {kind:?}");
+        assert!(
+            *count >= 1 && particles.iter().any(|p| p.id == id),
+            "{tag}: {err}"
+        );
+        assert_eq!((*step, *t_s), (step0, t0), "{tag}");
+        // the state before the step is kept: time, step and positions
+        assert_eq!((w.t_s, w.step), (t0, step0), "{tag}");
+        assert!(by_id(w) == x0, "{tag}: positions changed");
+    }
+}
+
 /// `sph --case dambreak --bench --json` for 20 steps at `dp` with the `--set` pairs `extra`.
 fn dambreak_bench_json(dp: &str, extra: &[&str]) -> serde_json::Value {
     let mut args = vec!["sph", "--case", "dambreak", "--set", dp, "--bench"];
