@@ -734,6 +734,57 @@ fn resumed_run_is_the_uninterrupted_one(
     full
 }
 
+/// A checkpoint that is missing, not one, or cut short is refused as bad input (exit 2) with
+/// the file's name and what is wrong, and nothing is run: a good checkpoint's first 100 bytes
+/// (its header cut), its first half (the particle data cut), a text file, a missing path.
+#[test]
+fn issue_5_resume_refuses_a_bad_checkpoint_by_name() {
+    let a = 0.05715f64;
+    let dir = util::temp_dir("sph-bad-checkpoint");
+    let good = dir.join("good");
+    let o = util::run(&[
+        "sph",
+        "--case",
+        "dambreak",
+        "--set",
+        &format!("dp_m={}", a / 8.0),
+        "--set",
+        "t_end_s=0.01",
+        "--out",
+        good.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", util::stderr(&o));
+    let bytes = std::fs::read(good.join("checkpoint.bin")).unwrap();
+    let cases: [(&str, Vec<u8>, &str); 4] = [
+        ("header_cut.bin", bytes[..100].to_vec(), "truncated header"),
+        (
+            "data_cut.bin",
+            bytes[..bytes.len() / 2].to_vec(),
+            "truncated data",
+        ),
+        ("text.bin", b"case = \"dambreak\"\n".to_vec(), "wrong magic"),
+        ("missing.bin", Vec::new(), "bad checkpoint"),
+    ];
+    for (name, content, why) in cases {
+        let path = dir.join(name);
+        if name != "missing.bin" {
+            std::fs::write(&path, content).unwrap();
+        }
+        let out = dir.join(format!("out-{name}"));
+        let o = util::run(&[
+            "sph",
+            "--resume",
+            path.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        let err = util::stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{name}: {err}");
+        assert!(err.contains(name) && err.contains(why), "{name}: {err}");
+        assert!(!out.join("energy.csv").exists(), "{name}: it ran");
+    }
+}
+
 #[test]
 fn issue_5_resume_keeps_probe_rows_of_any_length() {
     // a crest probe's rows hold as many crests as each output found (cnoidal-tank: 7 or 8 in
