@@ -188,7 +188,7 @@ fn issue_9_default_study_end_to_end_at_draft_and_standard() {
 }
 
 #[test]
-#[ignore = "slow: every preset's verification cases and default scene, over 1.5 hours of one core (draft and standard 31 min, session 29; the fine scene alone over an hour)"]
+#[ignore = "slow: every preset's verification cases and default scene, 92 minutes of one core (session 30; the fine scene alone an hour)"]
 fn issue_9_tradeoff_table_and_pareto_plot() {
     let dir = util::temp_dir("pipeline-tradeoff");
     let out = dir.join("t");

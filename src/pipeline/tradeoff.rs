@@ -29,6 +29,20 @@
 //! times the standard. At full time scale on 2 threads (session 5): the verification cases
 //! take 12 s (draft), 190 s (standard) and 1,070 s (fine: the plane beach at h/dp 32 759 s of
 //! it); the default scene 35 s (draft) and 692 s (standard), the fine scene about an hour.
+//!
+//! The whole table (session 30, the ignored `issue_9_tradeoff_table_and_pareto_plot`, one
+//! thread, 5,507 s; error against the reference, runtime in wall seconds):
+//!
+//! | preset | seiche | dam break | drop | solitary celerity, kept | 1:15 H_b/h_b (ref 3.07) | scene: peak shift, barrel l/w (field 3.33) |
+//! |---|---|---|---|---|---|---|
+//! | draft | no sloshing (failed) | 26.8 % | 0.28 % | +0.74 %, 0.975 | no break (surging) | 5.22 m; D70 does not break (27 s) |
+//! | standard | 3.2 % | 2.6 % | 0.022 % | +0.83 %, 0.987 | 3.58 (16.9 %) | 1.48 m; D90 3.31 (0.5 %) (557 s) |
+//! | fine | 2.5 % | 8.4 % | 0.064 % | +0.87 %, 0.982 | 4.28 (39.5 %) | reference; D70 overturns, no barrel (3,632 s) |
+//!
+//! The scene's SPH scenario is the one whose peak lies nearest the mean peak, which moves
+//! with the preset's refraction grid: draft and fine pick the 70 degree swell, standard the
+//! 90 degree one. Fine's D70 overturns with its nearest frame (40.60 s) covering 0.14 of its
+//! loop, one frame tried, so its row has no barrel (docs/barrel.md's fine l/w 2.76 is D90's).
 
 use std::path::Path;
 use std::time::Instant;
