@@ -737,11 +737,10 @@ fn resumed_run_is_the_uninterrupted_one(
 /// A checkpoint that is missing, not one, or cut short is refused as bad input (exit 2) with
 /// the file's name and what is wrong, and nothing is run: a good checkpoint's first 100 bytes
 /// (its header cut), its first half (the particle data cut), a text file, a missing path.
-#[test]
-fn issue_5_resume_refuses_a_bad_checkpoint_by_name() {
+/// `sph --case dambreak` at a/8 to 0.01 s into `out` (a few steps: frames, tables, a
+/// checkpoint); it must succeed.
+fn small_dambreak(out: &Path) {
     let a = 0.05715f64;
-    let dir = util::temp_dir("sph-bad-checkpoint");
-    let good = dir.join("good");
     let o = util::run(&[
         "sph",
         "--case",
@@ -751,9 +750,16 @@ fn issue_5_resume_refuses_a_bad_checkpoint_by_name() {
         "--set",
         "t_end_s=0.01",
         "--out",
-        good.to_str().unwrap(),
+        out.to_str().unwrap(),
     ]);
     assert!(o.status.success(), "{}", util::stderr(&o));
+}
+
+#[test]
+fn issue_5_resume_refuses_a_bad_checkpoint_by_name() {
+    let dir = util::temp_dir("sph-bad-checkpoint");
+    let good = dir.join("good");
+    small_dambreak(&good);
     let bytes = std::fs::read(good.join("checkpoint.bin")).unwrap();
     let cases: [(&str, Vec<u8>, &str); 4] = [
         ("header_cut.bin", bytes[..100].to_vec(), "truncated header"),
@@ -1143,20 +1149,8 @@ fn issue_5_cli_json_unknown_key_and_divergence() {
 
 #[test]
 fn issue_5_vtk_frame_format() {
-    let a = 0.05715f64;
     let dir = util::temp_dir("sph-vtk");
-    let o = util::run(&[
-        "sph",
-        "--case",
-        "dambreak",
-        "--set",
-        &format!("dp_m={}", a / 8.0),
-        "--set",
-        "t_end_s=0.01",
-        "--out",
-        dir.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", util::stderr(&o));
+    small_dambreak(&dir);
     let t = std::fs::read_to_string(dir.join("frames/frame_00000.vtk")).unwrap();
     let lines: Vec<&str> = t.lines().collect();
     assert!(
